@@ -1,0 +1,52 @@
+# The course labs: `make lab` to work, `make test` to check everything.
+# Needs only Python 3 (3.10 or newer) and make; everything else goes into .venv.
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed-environment
+LABS   := $(sort $(wildcard labs/[0-9]*.py labs/case-study/*.py))
+# Jupyter looks in this environment before the user's own folders, so the labs'
+# "python3" kernel is always this environment's Python.
+export JUPYTER_PREFER_ENV_PATH := 1
+
+.PHONY: help env lab test unit notebooks sync execute check-pairs clean
+
+help:
+	@echo "make lab        set up .venv (first time, or when environment.txt changed) and start JupyterLab"
+	@echo "make test       set up .venv and run the whole test suite (library, notebooks, pairing)"
+	@echo "make sync       after editing a lab's .py source: update its .ipynb (outputs kept)"
+	@echo "make execute    re-run every lab so the stored outputs are current"
+	@echo "make clean      remove .venv and caches"
+
+env: $(STAMP)
+
+# Rebuilt when environment.txt or the package metadata changes.
+$(STAMP): environment.txt pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --upgrade pip
+	$(BIN)/python -m pip install -r environment.txt
+	@touch $@
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab --notebook-dir=labs
+
+test: $(STAMP)
+	$(BIN)/python -m pytest
+
+unit: $(STAMP)
+	$(BIN)/python -m pytest tests
+
+sync: $(STAMP)
+	$(BIN)/jupytext --set-formats ipynb,py:percent $(LABS)
+	$(BIN)/jupytext --to ipynb --update $(LABS)
+
+execute: $(STAMP)
+	$(BIN)/python tools/execute_labs.py $(LABS)
+
+check-pairs: $(STAMP)
+	$(BIN)/python -m pytest tests/test_notebooks.py -k pair
+
+clean:
+	rm -rf $(VENV) .pytest_cache
+	find . -name __pycache__ -prune -exec rm -rf {} +
