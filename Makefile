@@ -24,7 +24,6 @@ env: $(STAMP)
 # Rebuilt when environment.txt or the package metadata changes.
 $(STAMP): environment.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --upgrade pip
 	$(BIN)/python -m pip install -r environment.txt
 	@touch $@
 
@@ -38,7 +37,6 @@ unit: $(STAMP)
 	$(BIN)/python -m pytest tests
 
 sync: $(STAMP)
-	$(BIN)/jupytext --set-formats ipynb,py:percent $(LABS)
 	$(BIN)/jupytext --to ipynb --update $(LABS)
 
 execute: $(STAMP)

@@ -21,6 +21,7 @@ __all__ = [
     "step_metrics",
     "loop_margins",
     "frequency_response",
+    "format_poles",
 ]
 
 #: Real parts above ``-STABILITY_TOL`` count as not asymptotically stable.
@@ -98,18 +99,19 @@ def step_metrics(t, y, final_value: float, reference: float | None = None,
     if not np.all(np.isfinite(y)):
         nan = float("nan")
         return StepMetrics(nan, nan, nan, nan, final_value, error)
+    step = final_value - y[0]
+    progress = (y - y[0]) / step if step != 0 else np.zeros_like(y)
+    if not np.any(progress >= 0.9):
+        # Never reaches 90 % of the step: no rise or settling time (step_info cannot say so).
+        nan = float("nan")
+        return StepMetrics(0.0, nan, nan, float(np.max(np.abs(y))), float(final_value), error)
     info = control.step_info(y, timepts=t - t[0], final_output=final_value,
                              SettlingTimeThreshold=settling_band)
-    step_size = abs(final_value - y[0])
-    band = settling_band * step_size if step_size > 0 else settling_band
-    settled = abs(y[-1] - final_value) <= band
-    settling_time = float(info["SettlingTime"]) if settled else float("nan")
-    reached = np.any(np.abs(y - y[0]) >= 0.9 * step_size) if step_size > 0 else False
-    rise_time = float(info["RiseTime"]) if reached else float("nan")
+    settled = abs(y[-1] - final_value) <= settling_band * abs(step)
     return StepMetrics(
         overshoot=float(info["Overshoot"]),
-        rise_time=rise_time,
-        settling_time=settling_time,
+        rise_time=float(info["RiseTime"]),
+        settling_time=float(info["SettlingTime"]) if settled else float("nan"),
         peak=float(info["Peak"]),
         final_value=float(final_value),
         steady_state_error=error,
@@ -183,3 +185,35 @@ def frequency_response(A, B, C, D, omega) -> np.ndarray:
     with np.errstate(all="ignore"):
         x = np.linalg.solve(s_minus_a, np.broadcast_to(B, (omega.size, n, 1)))
     return (C @ x)[:, 0, 0] + D
+
+
+def format_poles(poles, digits: int = 3) -> str:
+    """Poles as text a student reads: real ones as numbers, complex pairs as ``a ± bj``.
+
+    Values are rounded to ``digits`` significant digits, and a negative zero
+    prints as 0, so the text is the same on every machine.
+
+    Parameters
+    ----------
+    poles : array_like of complex
+        The poles.
+    digits : int, optional
+        Significant digits.
+
+    Returns
+    -------
+    str
+        For example ``"-0.8 ± 0.4j"`` or ``"-1, -1"``; ``"none"`` for no poles.
+    """
+    def number(value: float) -> str:
+        text = f"{value:.{digits}g}"
+        return "0" if float(text) == 0.0 else text
+
+    poles = np.atleast_1d(np.asarray(poles, dtype=complex))
+    shown = []
+    for pole in sorted(poles, key=lambda p: (-round(p.real, 9), -p.imag)):
+        if abs(pole.imag) <= 1e-9 * max(1.0, abs(pole)):
+            shown.append(number(pole.real))
+        elif pole.imag > 0:
+            shown.append(f"{number(pole.real)} ± {number(pole.imag)}j")
+    return ", ".join(shown) if shown else "none"

@@ -12,9 +12,9 @@ slider range for each parameter, it shows
   margins, closed-loop poles.
 
 The figure is built once; moving a slider recomputes the loop with state-space
-numerics on fixed grids and replaces the data of the existing lines. With the
-``ipympl`` backend (``%matplotlib widget``) the figure is a live canvas; with
-any other backend the explorer shows the same figure as a PNG image.
+numerics on fixed grids and replaces the data of the existing lines. The figure
+is an ipympl canvas of its own (live in JupyterLab whatever backend pyplot
+uses), or with ``renderer="image"`` a PNG image widget redrawn on each move.
 """
 
 from __future__ import annotations
@@ -27,9 +27,8 @@ from dataclasses import dataclass, field
 
 import control
 import ipywidgets as ipw
-import matplotlib as mpl
-import matplotlib.pyplot as plt
 import numpy as np
+from ipympl.backend_nbagg import Canvas, FigureManager
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -120,25 +119,11 @@ class LoopReadout:
     message: str = ""
 
 
-def _ipympl_active() -> bool:
-    return "ipympl" in mpl.get_backend() or mpl.get_backend() == "widget"
-
-
 def _fmt(value: float, unit: str = "", digits: int = 3) -> str:
     if value is None or not np.isfinite(value):
         return "∞" if value is not None and np.isinf(value) else "—"
     text = f"{value:.{digits}g}"
     return f"{text} {unit}".strip()
-
-
-def _poles_text(poles: np.ndarray) -> str:
-    shown = []
-    for pole in sorted(poles, key=lambda p: (round(p.real, 9), -p.imag)):
-        if abs(pole.imag) < 1e-9 * max(1.0, abs(pole)):
-            shown.append(f"{pole.real:.3g}")
-        elif pole.imag > 0:
-            shown.append(f"{pole.real:.3g} ± {pole.imag:.3g}j")
-    return ", ".join(shown) if shown else "none"
 
 
 def _limits(values: np.ndarray, include=(), pad: float = 0.08) -> tuple[float, float]:
@@ -174,7 +159,8 @@ class LoopExplorer:
                  t_final: float | None = None, n_points: int = 601, omega=None,
                  output_label: str = "output y", output_unit: str = "",
                  effort_label: str = "control input u", effort_unit: str = "",
-                 title: str = ""):
+                 title: str = "", renderer: str = "canvas"):
+        self.renderer = one_of("renderer", renderer, ("canvas", "image"))
         if not isinstance(plant, control.StateSpace):
             plant = control.ss(plant)
         if not callable(controller):
@@ -292,18 +278,21 @@ class LoopExplorer:
     # -- figure --------------------------------------------------------------------------
 
     def _build_figure(self) -> None:
-        figsize = (8.2, 4.8)
-        if _ipympl_active():
-            with plt.ioff():
-                self.figure = plt.figure(figsize=figsize, layout="constrained")
-            canvas = self.figure.canvas
+        self.figure = Figure(figsize=(8.2, 4.8), layout="constrained")
+        if self.renderer == "canvas":
+            # An ipympl canvas of our own: live in the browser whatever backend pyplot uses,
+            # so a lab's static figures can stay inline PNGs.
+            canvas = Canvas(self.figure)
+            with warnings.catch_warnings():
+                # ipympl's toolbar passes an argument traitlets deprecates; nothing to act on here.
+                warnings.simplefilter("ignore", DeprecationWarning)
+                FigureManager(canvas, 0)
             canvas.header_visible = False
             canvas.footer_visible = False
             canvas.toolbar_visible = False
             canvas.resizable = False
             self._view = canvas
         else:
-            self.figure = Figure(figsize=figsize, layout="constrained")
             FigureCanvasAgg(self.figure)
             self._view = ipw.Image(format="png")
         grid = self.figure.add_gridspec(2, 2, height_ratios=(1.4, 1.0))
@@ -412,7 +401,7 @@ class LoopExplorer:
                 ("phase margin", _fmt(margins.phase_margin, "°")),
                 ("crossover ω_c", _fmt(margins.gain_crossover, "rad/s")),
             ]
-        rows.append(("closed-loop poles", html.escape(_poles_text(readout.poles))))
+        rows.append(("closed-loop poles", html.escape(analysis.format_poles(readout.poles))))
         body = "".join(f"<tr><td style='padding-right:10px'>{name}</td><td><b>{value}</b></td></tr>"
                        for name, value in rows)
         return f"<table style='font-size:13px;line-height:1.35'>{body}</table>"
@@ -479,7 +468,9 @@ def loop_explorer(plant, controller: Callable[..., control.LTI], params: Mapping
         name or index); ``reference`` (step height); ``disturbance`` (amplitude,
         switch-on time in s); ``t_final`` (s) and ``n_points``; ``omega``
         (lowest, highest frequency in rad/s); ``output_label``/``output_unit``,
-        ``effort_label``/``effort_unit`` for the axes; ``title``.
+        ``effort_label``/``effort_unit`` for the axes; ``title``; ``renderer``
+        (``"canvas"``: a live ipympl canvas, the default; ``"image"``: a PNG
+        image widget).
 
     Returns
     -------

@@ -180,5 +180,5 @@ def task3(Kp, t, v, error) -> None:
         check.require(abs(given - expected) <= 1e-3 * max(1.0, abs(expected)),
                       f"error = {given:.4g} m/s does not follow from the model: with R = 0 the steady "
                       "state of m dv/dt + (b + Kp) v = Kp V gives e = V - v = b V / (b + Kp).")
-        check.passed(f"without the road force the error shrinks to {expected:.3g} m/s, "
-                     "but only an infinite Kp would remove it.")
+        check.passed(f"e_ss = b V / (b + Kp) = {expected:.3g} m/s on a flat road; "
+                     "only an infinite Kp would remove it.")

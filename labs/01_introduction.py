@@ -1,0 +1,445 @@
+# ---
+# jupyter:
+#   jupytext:
+#     cell_metadata_filter: tags,grade,exercise,-all
+#     notebook_metadata_filter: kernelspec,jupytext,-jupytext.text_representation.jupytext_version
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Lab 01 — Introduction to feedback control systems
+#
+# *Feedback control systems for mechatronics and robotics*, lecture i and hands-on session 1.
+#
+# **After this lab you can**
+#
+# - explain why we measure the output and feed it back, with the bath and the car of the lecture;
+# - derive the steady-state error of P control of the car, $e_{ss} = \frac{b}{K_p} v + \frac{1}{K_p} R$,
+#   and show why an integral part removes it;
+# - compare feedforward and feedback control when a disturbance acts;
+# - name the signals of a control loop and the requirements a loop must meet;
+# - tell a stable from an unstable linear system by its poles;
+# - build, simulate and tune a PI cruise control in Python (hands-on session 1).
+#
+# Run the cells from top to bottom (**Run → Run All Cells**). Cells with sliders update as you drag.
+
+# %%
+import control
+import matplotlib.pyplot as plt
+import numpy as np
+
+import course_lib
+from course_lib import analysis, design, loops, models, plots, widgets
+from course_lib.checks import lab01
+
+course_lib.require("0.1")
+plots.use_course_style()
+# %matplotlib inline
+
+# %% [markdown]
+# ## 1 Why do we need feedback? The bath (Example 1)
+#
+# We want to fill a bath to the level $H$. What we can set is the rate $u(t)$ at which water flows in
+# (a mass flow, in kg/s); what we are interested in is the level $h(t)$. With the cross-section $A$ of
+# the bath and the density $\rho$ of water, the volume is $V = A h$ and the mass grows with the inflow:
+#
+# $$\dot m = \rho \frac{dV}{dt} = A \rho \frac{dh}{dt} = u(t).$$
+#
+# We open the valve in proportion to how far the level is from the goal — the *control error*
+# $H - h(t)$ — with an "intensity" $K$, the **control gain**: $u(t) = K\,(H - h(t))$. The controlled,
+# dynamical behaviour is then
+#
+# $$A\rho\,\frac{dh}{dt} = K\,(H - h(t)) \quad\Longrightarrow\quad
+#   h(t) = H\left(1 - e^{-\frac{K}{A\rho}t}\right),$$
+#
+# a first-order response with time constant $\tau = A\rho/K$. The slides give no numbers; we take a tub
+# of $A = 1.2\ \mathrm{m^2}$, the goal $H = 0.4$ m and $K = 1.5$ kg/(s·m), which opens the tap to
+# $K H = 0.6$ kg/s (36 litres a minute) when the bath is empty.
+
+# %%
+A_bath, rho, H, K = 1.2, 1000.0, 0.4, 1.5
+tank = models.bath_tank(A=A_bath, rho=rho)
+bath_loop = loops.close_loop(tank, design.pid(Kp=K), control_input="u", output="h")
+
+t_bath = np.linspace(0.0, 3600.0, 721)
+simulated = control.forced_response(bath_loop.to_statespace(), timepts=t_bath,
+                                    inputs=[np.full_like(t_bath, H), np.zeros_like(t_bath)])
+h_analytic = H * (1.0 - np.exp(-K / (A_bath * rho) * t_bath))
+tau = A_bath * rho / K
+print(f"time constant tau = A rho / K = {tau:.0f} s = {tau / 60:.1f} min")
+largest_difference = np.max(np.abs(simulated.outputs[0] - h_analytic))
+print(f"simulation and analytic solution agree to 1e-9 m: {largest_difference < 1e-9}")
+
+# %%
+fig, (ax_h, ax_u) = plt.subplots(1, 2, figsize=(9.0, 3.4))
+ax_h.plot(t_bath / 60, h_analytic, label="analytic $H(1-e^{-Kt/(A\\rho)})$")
+ax_h.plot(t_bath[::30] / 60, simulated.outputs[0][::30], "o", markersize=4, label="simulated")
+ax_h.axhline(H, color="0.4", linestyle="--", linewidth=1.0, label="goal H")
+plots.time_axes(ax_h, "level h", "m", "water level", xlabel="time t in min")
+ax_h.legend()
+ax_u.plot(t_bath / 60, simulated.outputs[1], color="C2")
+plots.time_axes(ax_u, "inflow u", "kg/s", "valve command u = K (H − h)", xlabel="time t in min")
+plt.show()
+
+# %% [markdown]
+# The simulation of the loop and the analytic solution agree to rounding. Nobody has to know when to
+# close the tap: the error shrinks, so the inflow does too. Drag the gain $K$ below and watch the
+# **settling time**: it is about $3.9\,\tau = 3.9\,A\rho/K$ (the time to come within 2 % of $H$), so a
+# tenfold gain fills the bath ten times faster — and opens the tap ten times wider at the start (lower
+# plot). The loop transfer $L = K/(A\rho s)$ is an integrator: its phase stays at −90°, whatever $K$.
+
+# %% tags=["nbval-ignore-output"]
+widgets.loop_explorer(
+    tank, lambda K: design.pid(Kp=K),
+    {"K": widgets.Param(0.1, 20.0, K, scale="log", unit="kg/(s·m)")},
+    control_input="u", output="h", reference=H, t_final=3600.0, omega=(1e-5, 1e-1),
+    output_label="level h", output_unit="m", effort_label="inflow u", effort_unit="kg/s",
+    title="Bath level control: h(t) for a step of the goal to H = 0.4 m",
+)
+
+# %% [markdown]
+# ## 2 The car (Example 2): P and PI control
+#
+# A car of mass $m$ is driven by the traction force $\tau(t)$ against viscous friction $b v$ and a
+# resisting force $R(t)$ (a hill, a trailer):
+#
+# $$m\,\frac{dv}{dt} + b\,v(t) + R(t) = \tau(t).$$
+#
+# **First trial, a proportional (P) controller** $\tau = K_p\,(V - v)$ for the commanded speed $V$:
+#
+# $$m\,\dot v + (b + K_p)\,v + R = K_p V.$$
+#
+# In steady state all derivatives vanish (the final value theorem, lecture iii):
+#
+# $$\frac{b + K_p}{K_p}\,v + \frac{1}{K_p} R = V \quad\Longrightarrow\quad
+#   e_{ss} = V - v = \frac{b}{K_p}\,v + \frac{1}{K_p}\,R \;\neq\; 0.$$
+#
+# The error is never zero: a P controller needs an error to produce any force at all.
+#
+# **Second trial, a proportional-integral (PI) controller**
+# $\tau = K_p (V - v) + K_i \int (V - v)\,dt$. Differentiating the closed loop once and taking final
+# values for constant $V$ and $R$,
+#
+# $$m\,\underbrace{\ddot v}_{=0} + (b + K_p)\,\underbrace{\dot v}_{=0} + K_i v + \underbrace{\dot R}_{=0}
+#   = K_p \underbrace{\dot V}_{=0} + K_i V \quad\Longrightarrow\quad e_{ss} = V - v = 0.$$
+#
+# The course library builds this loop (`loops.close_loop`) from the car model and a controller
+# (`design.pid`); its static gain gives the steady state without any simulation. We check both formulas
+# with the slides' car, $m = 1000$ kg and $b = 400$ N·s/m, at $V = 20$ m/s and a road force of 5000 N.
+
+# %%
+car = models.cruise_car(m=1000.0, b=400.0)
+V, R_road, Kp_demo = 20.0, 5000.0, 2000.0
+
+p_demo = loops.close_loop(car, design.pid(Kp_demo), control_input="tau", disturbance_input="R",
+                          output="v")
+v_ss = p_demo.dc_gain()[0] @ [V, R_road]          # row y = v, columns (V, R)
+print(f"P  control: v_ss = {v_ss:.3f} m/s, e_ss = {V - v_ss:.3f} m/s;"
+      f" formula b/Kp v + R/Kp = {400.0 / Kp_demo * v_ss + R_road / Kp_demo:.3f} m/s")
+
+pi_demo = loops.close_loop(car, design.pid(Kp_demo, Ki=500.0), control_input="tau",
+                           disturbance_input="R", output="v")
+v_ss_pi = pi_demo.dc_gain()[0] @ [V, R_road]
+print(f"PI control: v_ss = {v_ss_pi:.3f} m/s, e_ss = {abs(V - v_ss_pi):.3f} m/s")
+
+# %% [markdown]
+# A note on the slides' numbers. The hands-on session uses $R = 15000$ N for the "inclination road
+# disturbance" on a car of 1000 kg. The gravity pull down a slope of angle $\alpha$ is
+# $m g \sin\alpha \le m g \approx 9810$ N, so no road can produce 15000 N on this car: it would need
+# $\sin\alpha = 1.53$. We keep the slides' value — read it as a generic large resisting force — because
+# it makes the difference between P and PI control impossible to miss.
+
+# %%
+g = 9.81
+print(f"m g = {1000.0 * g:.0f} N; R = 15000 N would need sin(alpha) = {15000.0 / (1000.0 * g):.2f}")
+
+# %% [markdown]
+# ## 3 Feedforward versus feedback
+#
+# Without a sensor we could compute the force the model says is needed for $V$ in steady state,
+# $\tau = b V$, and apply it: **feedforward** (open-loop) control. It is exact for the exact model and
+# no disturbance. **Feedback** measures $v$, compares it with what we want, and acts on the difference.
+# Below, both drive the car to 20 m/s; after 30 s the road force of the hands-on session switches on.
+
+# %%
+t = np.linspace(0.0, 60.0, 601)
+road = np.where(t > 30.0, 15000.0, 0.0)
+tau_feedforward = np.full_like(t, 400.0 * V)         # tau = b V from the model
+open_loop = control.forced_response(car, timepts=t, inputs=[tau_feedforward, road])
+
+feedback_loop = loops.close_loop(car, design.pid(1600.0, Ki=1000.0), control_input="tau",
+                                 disturbance_input="R", output="v")
+closed = control.forced_response(feedback_loop.to_statespace(), timepts=t,
+                                 inputs=[np.full_like(t, V), road])
+print(f"after 60 s: feedforward v = {open_loop.outputs[0, -1]:.1f} m/s, "
+      f"feedback (PI) v = {closed.outputs[0, -1]:.2f} m/s")
+
+# %%
+fig, ax = plt.subplots(figsize=(7.5, 3.4))
+ax.plot(t, open_loop.outputs[0], label="feedforward τ = b V")
+ax.plot(t, closed.outputs[0], label="feedback, PI: τ = Kp e + Ki ∫e")
+ax.axhline(V, color="0.4", linestyle="--", linewidth=1.0, label="command V")
+ax.axvline(30.0, color="C3", linestyle=":", linewidth=1.0, label="road force on")
+plots.time_axes(ax, "speed v", "m/s", "Feedforward cannot see the disturbance")
+ax.legend(loc="lower left")
+plt.show()
+
+# %% [markdown]
+# The feedforward car reaches 20 m/s — slowly, with the open-loop time constant $m/b = 2.5$ s — and then
+# rolls backwards once the force exceeds $b V$: it cannot know. The feedback loop is faster *and* returns
+# to 20 m/s. Feedforward is still useful: combined with feedback it takes load off the controller
+# (lecture vii, prefilters).
+
+# %% [markdown]
+# ## 4 Notation and requirements
+#
+# The usual names in a feedback loop, used in every lab of the course:
+#
+# | symbol | name | in the car |
+# |---|---|---|
+# | $r$ | reference (set point, command) | $V$ |
+# | $e = r - y$ | control error | $V - v$ |
+# | $C$ | controller | the PI law |
+# | $u$ | control input (actuating signal) | $\tau$ |
+# | $P$ | plant (process, system) | $m\dot v + b v = \tau - R$ |
+# | $d$ | disturbance | $R$ |
+# | $y$ | output (controlled variable) | $v$ |
+# | $n$ | measurement noise | speedometer noise |
+#
+# **Manual and automatic control.** Automatic (feedback) control needs a *measured* output — the
+# prerequisite for feedback — and a control law — the prerequisite for automation. Today the law runs on
+# a processor that samples the signals; we assume throughout the course that the sampling time
+# $T_s \to 0$, and work in continuous time $t$.
+#
+# **Requirements and criteria** a loop has to meet, and where the explorers show them:
+#
+# | requirement | meaning | readout |
+# |---|---|---|
+# | stability (!) | for all initial conditions and bounded signals injected anywhere, all states stay bounded (internal stability) | closed-loop poles |
+# | reference tracking and disturbance rejection | $y(s) \to r(s)$ and $y(s)/d(s) \to 0$ | steady-state error, error after the disturbance |
+# | small residual error | $\lvert e(t)\rvert < E_{max}$ for $t > T$ | settling time (2 % band) |
+# | fast transient response | a large enough control bandwidth | rise time, crossover frequency $\omega_c$ |
+# | robustness | against uncertain parameters and unmodeled dynamics | gain and phase margins |
+#
+# **How a design proceeds** (Doyle, Francis and Tannenbaum): study the system and choose sensors and
+# actuators; model it; simplify the model; analyse it; decide the specifications; choose the type of
+# controller; design it to meet the specifications (or relax them); simulate; repeat if needed; choose
+# hardware and software and implement; tune on line.
+
+# %% [markdown]
+# ## 5 Stability: where the poles are
+#
+# An LTI system is **stable** if all roots of its transfer function's denominator — its **poles** — have
+# negative real parts (they lie in the left half of the $s$-plane), and **unstable** otherwise. A pole
+# on the imaginary axis gives an oscillation that never decays (marginal stability; in nonlinear systems
+# a closed periodic trajectory, a limit cycle, plays that role).
+#
+# For the PI-controlled car the closed-loop denominator is $m s^2 + (b + K_p) s + K_i$. Its poles move
+# with the gains: below, three settings — the last one with a negative $K_p$ that over-compensates the
+# friction, so that $b + K_p < 0$.
+
+# %%
+settings = {"Kp = 1600, Ki = 1000": (1600.0, 1000.0),
+            "Kp = -400, Ki = 1000": (-400.0, 1000.0),
+            "Kp = -600, Ki = 1000": (-600.0, 1000.0)}
+fig, (ax_step, ax_poles) = plt.subplots(1, 2, figsize=(9.5, 3.6))
+t_short = np.linspace(0.0, 20.0, 401)
+for label, (kp, ki) in settings.items():
+    loop = loops.close_loop(car, design.pid(kp, ki), control_input="tau", output="v")
+    response = control.forced_response(loop.to_statespace(), timepts=t_short,
+                                       inputs=[np.ones_like(t_short), np.zeros_like(t_short)])
+    verdict = "stable" if loop.is_stable() else "not stable"
+    ax_step.plot(t_short, np.clip(response.outputs[0], -1.0, 3.0), label=f"{label} ({verdict})")
+    plots.plot_poles(loop.poles(), ax=ax_poles, label=label)
+    print(f"{label}: poles {analysis.format_poles(loop.poles())} -> {verdict}")
+plots.time_axes(ax_step, "speed v (unit step of V)", "m/s", "step responses (clipped)")
+ax_step.set_ylim(-1.0, 3.0)
+ax_step.legend(fontsize=8)
+ax_poles.legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
+# With $b + K_p = 0$ the poles sit on the imaginary axis at $\pm j\sqrt{K_i/m}$ and the car oscillates
+# for ever; with $b + K_p < 0$ they move into the right half plane and the oscillation grows. The
+# lecture's examples of "respecting the unstable" (the Gripen prototype, Chernobyl) are why stability
+# comes first in every list of requirements.
+
+# %% [markdown]
+# ## 6 Hands-on session 1: cruise control
+#
+# For the car of Example 2,
+#
+# $$m\,\frac{dv(t)}{dt} + b\,v(t) + R(t) = \tau(t), \qquad m = 1000,\; b = 400,\qquad
+#   R(t) = \begin{cases} 0 & 0 \le t \le 30\ \mathrm{s} \\ 15000 & t > 30\ \mathrm{s}\end{cases}$$
+#
+# 1. Design a simple PI velocity controller and implement the closed-loop control system. Show the step
+#    response.
+# 2. Show what happens with the step response of the control system without the integral part, $K_i = 0$.
+# 3. How does the step response without integral part change if there is no road disturbance, $R(t) = 0$?
+#
+# The slides leave the size of the speed step open; we command $V = 20$ m/s and look at 60 s. The
+# values live in `lab01.TASK`, which the checks use too:
+
+# %%
+TASK = lab01.TASK
+print(TASK)
+
+# %% [markdown]
+# **Tools.** `loops.close_loop(plant, controller, control_input=..., disturbance_input=..., output=...)`
+# closes the loop of section 4 around a plant; `.to_statespace()` gives a python-control system with
+# inputs $(r, d)$ and outputs $(y, u, e)$ that `control.forced_response` simulates, and `TASK.inputs(t)`
+# gives the rows $(V(t), R(t))$ of the task (`TASK.inputs(t, with_road_force=False)` without the hill).
+#
+# ### Task 1 — PI design
+#
+# Choose $K_p$ and $K_i$ so that the speed settles within 2 % of $V$ before the hill at 30 s and is back
+# within 2 % before 60 s. *Hint:* the closed-loop denominator $m s^2 + (b + K_p) s + K_i$ can be matched to
+# $m (s^2 + 2\zeta\omega_n s + \omega_n^2)$ for a damping $\zeta$ and natural frequency $\omega_n$ you choose.
+# Simulate on `t = np.linspace(0, TASK.t_final, 601)` and store the speed in `v1`.
+
+# %% exercise="01.task1" tags=["exercise"]
+# BEGIN SOLUTION
+zeta, omega_n = 1.0, 1.0                        # critically damped, about 5 s to settle
+Kp = 2 * zeta * omega_n * TASK.m - TASK.b       # m (b + Kp)/m = 2 zeta omega_n m
+Ki = omega_n**2 * TASK.m
+car = TASK.car()
+pi_loop = loops.close_loop(car, design.pid(Kp, Ki), control_input="tau", disturbance_input="R", output="v")
+t = np.linspace(0.0, TASK.t_final, 601)
+v1 = control.forced_response(pi_loop.to_statespace(), timepts=t, inputs=TASK.inputs(t)).outputs[0]
+
+fig, ax = plt.subplots(figsize=(7.5, 3.2))
+ax.plot(t, v1, label=f"PI: Kp = {Kp:.0f}, Ki = {Ki:.0f}")
+ax.axhline(TASK.V, color="0.4", linestyle="--", linewidth=1.0, label="command V")
+plots.time_axes(ax, "speed v", "m/s", "Task 1: PI cruise control, road force from 30 s")
+ax.legend(loc="lower right")
+plt.show()
+# END SOLUTION
+
+# %% grade={"id": "01.task1", "points": 4} tags=["check"]
+lab01.task1(Kp, Ki, t, v1)
+
+# %% [markdown]
+# **Explore your design.** The road force pulls the speed down at 30 s; how deep, and for how long,
+# depends on both gains. Can you halve the dip? What does it cost in force (lower left)? What happens to
+# the phase margin when $K_i$ grows while $K_p$ stays small?
+
+# %% tags=["nbval-ignore-output"]
+widgets.loop_explorer(
+    TASK.car(), lambda Kp, Ki: design.pid(Kp, Ki),
+    {"Kp": widgets.Param(-1000.0, 10000.0, 1600.0, unit="N·s/m"),
+     "Ki": widgets.Param(0.0, 5000.0, 1000.0, unit="N/m")},
+    control_input="tau", disturbance_input="R", output="v",
+    reference=TASK.V, disturbance=(TASK.R, TASK.t_R), t_final=TASK.t_final,
+    output_label="speed v", output_unit="m/s", effort_label="traction force τ", effort_unit="N",
+    title="Cruise control with the road force of hands-on session 1",
+)
+
+# %% [markdown]
+# ### Task 2 — without the integral part
+#
+# Keep your $K_p$, set $K_i = 0$, simulate the same run and store the speed in `v2`. Compute the
+# steady-state errors $e = V - v$ the loop settles to before the road force (`e2_before`) and long after
+# it (`e2_after`) from the steady-state equation of section 2.
+
+# %% exercise="01.task2" tags=["exercise"]
+# BEGIN SOLUTION
+p_loop = loops.close_loop(TASK.car(), design.pid(Kp), control_input="tau", disturbance_input="R",
+                          output="v")
+v2 = control.forced_response(p_loop.to_statespace(), timepts=t, inputs=TASK.inputs(t)).outputs[0]
+# Steady state of m dv/dt + (b + Kp) v + R = Kp V:  v = (Kp V - R) / (b + Kp)
+e2_before = TASK.V - Kp * TASK.V / (TASK.b + Kp)
+e2_after = TASK.V - (Kp * TASK.V - TASK.R) / (TASK.b + Kp)
+
+fig, ax = plt.subplots(figsize=(7.5, 3.2))
+ax.plot(t, v1, label="PI (task 1)")
+ax.plot(t, v2, label=f"P only: Kp = {Kp:.0f}, Ki = 0")
+ax.axhline(TASK.V, color="0.4", linestyle="--", linewidth=1.0, label="command V")
+plots.time_axes(ax, "speed v", "m/s", "Task 2: without integral action the error stays")
+ax.legend(loc="lower right")
+plt.show()
+# END SOLUTION
+print(f"e_ss before the road force: {e2_before:.2f} m/s, after it: {e2_after:.2f} m/s")
+
+# %% grade={"id": "01.task2", "points": 3} tags=["check"]
+lab01.task2(Kp, t, v2, e2_before, e2_after)
+
+# %% [markdown]
+# ### Task 3 — without integral part and without road force
+#
+# Same $K_p$, $K_i = 0$, and $R(t) = 0$: simulate (`v3`) and give the steady-state error `e3`. Then
+# answer in the markdown cell below: how does the error depend on $K_p$, and why can no finite $K_p$
+# make it zero?
+
+# %% exercise="01.task3" tags=["exercise"]
+# BEGIN SOLUTION
+v3 = control.forced_response(p_loop.to_statespace(), timepts=t,
+                             inputs=TASK.inputs(t, with_road_force=False)).outputs[0]
+e3 = TASK.b * TASK.V / (TASK.b + Kp)            # e = V - Kp V / (b + Kp)
+
+fig, ax = plt.subplots(figsize=(7.5, 3.2))
+ax.plot(t, v2, label="P, with road force (task 2)")
+ax.plot(t, v3, label="P, no road force")
+ax.axhline(TASK.V, color="0.4", linestyle="--", linewidth=1.0, label="command V")
+plots.time_axes(ax, "speed v", "m/s", "Task 3: P control on a flat road")
+ax.legend(loc="lower right")
+plt.show()
+# END SOLUTION
+print(f"e_ss without road force: {e3:.2f} m/s")
+
+# %% grade={"id": "01.task3", "points": 2} tags=["check"]
+lab01.task3(Kp, t, v3, e3)
+
+# %% [markdown]
+# *Your answer:* on a flat road the error is $e_{ss} = \frac{b}{b + K_p} V$ (the road term $R/K_p$ of
+# task 2 is gone). It falls as $K_p$ grows but reaches zero only for $K_p \to \infty$: the P controller
+# must see an error to push against the friction $b v$. Raising $K_p$ also raises the force at the
+# step, $\tau(0) = K_p V$; the integral part removes the error at finite gains.
+
+# %% [markdown]
+# ## From MATLAB / Simulink to python-control
+#
+# The slides' sessions use MATLAB and Simulink. The same steps in Python (`import control`):
+#
+# | MATLAB / Simulink | python-control |
+# |---|---|
+# | `G = tf([1], [1000 400])` | `G = control.tf([1], [1000, 400])` |
+# | `sys = ss(A, B, C, D)` | `sys = control.ss(A, B, C, D)` (name signals with `inputs=`, `outputs=`) |
+# | `G2 = C*G`, `parallel(G1, G2)` | `G2 = C * G`, `control.parallel(G1, G2)` |
+# | `T = feedback(C*G, 1)` | `T = control.feedback(C * G, 1)` |
+# | Simulink blocks wired by lines | `control.interconnect([...], inputs=..., outputs=...)` with named signals |
+# | `step(T)` | `control.step_response(T).plot()` |
+# | `[y, t] = lsim(T, u, t)` | `control.forced_response(T, timepts=t, inputs=u)` |
+# | `stepinfo(T)` | `control.step_info(T)` |
+# | `pole(T)`, `zero(T)`, `dcgain(T)` | `T.poles()`, `T.zeros()`, `control.dcgain(T)` |
+# | `bode(L)`, `margin(L)` | `control.bode_plot(L)`, `control.stability_margins(L)` |
+# | `pidtune`, `pid(Kp, Ki)` | `design.pid(Kp, Ki)` (course library) |
+#
+# As a check of the table: the P-controlled car's reference response built with `control.feedback`
+# is the same system as the loop we built above.
+
+# %%
+C_p = control.tf([Kp_demo], [1.0])
+T_feedback = control.feedback(C_p * car[0, 0], 1)        # car[0, 0]: from tau to v
+T_ours = p_demo.to_statespace()[0, 0]                     # from r to y
+w = np.logspace(-2, 2, 50)
+difference = np.max(np.abs(T_feedback.frequency_response(w).complex - T_ours.frequency_response(w).complex))
+print(f"control.feedback and loops.close_loop give the same system: {difference < 1e-9}")
+
+# %% [markdown]
+# ## Key takeaways
+#
+# - Feedback acts on the *measured* error; it corrects what the model did not foresee — disturbances and
+#   model errors — which feedforward cannot.
+# - A P controller leaves a steady-state error $e_{ss} = \frac{b}{K_p} v + \frac{1}{K_p} R$; an integral
+#   part drives it to zero for constant references and disturbances.
+# - Requirements come in a fixed order of importance: stability first, then tracking and disturbance
+#   rejection, residual error, speed (bandwidth) and robustness.
+# - A linear loop is stable exactly when all its closed-loop poles have negative real parts; gains move
+#   the poles, and a wrong gain can move them into the right half plane.

@@ -1,0 +1,143 @@
+"""The loop explorer, driven the way a student drives it: every slider, to its ends and between."""
+
+import warnings
+
+import numpy as np
+import pytest
+
+from course_lib import design, models, widgets
+
+
+def cruise_explorer(**overrides):
+    options = dict(control_input="tau", disturbance_input="R", reference=20.0,
+                   disturbance=(15000.0, 30.0), t_final=60.0,
+                   output_label="speed v", output_unit="m/s", effort_label="force τ", effort_unit="N")
+    options.update(overrides)
+    return widgets.loop_explorer(
+        models.cruise_car(), lambda Kp, Ki: design.pid(Kp, Ki),
+        {"Kp": widgets.Param(-1000.0, 5000.0, 1200.0), "Ki": widgets.Param(0.0, 2000.0, 800.0)},
+        **options)
+
+
+def motor_explorer():
+    return widgets.loop_explorer(
+        models.dc_motor(output="position"),
+        lambda Kp, Kd: design.pid(Kp, 0.0, Kd, Tf=1e-4),
+        {"Kp": (0.01, 100.0, 1.0, "log"), "Kd": (1e-4, 1.0, 1e-2, "log")},
+        control_input="u", disturbance_input="M_L", output="phi")
+
+
+def plotted(explorer):
+    return [line.get_ydata().copy() for line in
+            (explorer.line_y, explorer.line_u, explorer.line_mag, explorer.line_phase)]
+
+
+def positions(slider, count=5):
+    """The slider's ends and points between, in its own units."""
+    if hasattr(slider, "base"):
+        return slider.base ** np.linspace(slider.min, slider.max, count)
+    return np.linspace(slider.min, slider.max, count)
+
+
+@pytest.mark.parametrize("make", [cruise_explorer, motor_explorer])
+def test_every_slider_position_updates_the_plots_without_errors(make, capsys):
+    explorer = make()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        for name, slider in explorer.sliders.items():
+            for value in positions(slider):
+                moved = not np.isclose(slider.value, value)
+                before = plotted(explorer)
+                explorer.set(**{name: value})
+                after = plotted(explorer)
+                assert explorer.readout.values[name] == pytest.approx(slider.value)
+                if moved:
+                    assert any(not np.array_equal(a, b, equal_nan=True) for a, b in zip(before, after)), \
+                        f"moving {name} to {value:g} left every plot as it was"
+                y_low, y_high = explorer.ax_y.get_ylim()
+                y = explorer.line_y.get_ydata()
+                assert np.all((y[np.isfinite(y)] >= y_low) & (y[np.isfinite(y)] <= y_high)), "unclipped output"
+    captured = capsys.readouterr()
+    assert captured.out == "" and captured.err == ""
+
+
+def test_random_slider_positions_never_raise():
+    explorer = cruise_explorer()
+    rng = np.random.default_rng(1)
+    for _ in range(12):
+        values = {name: rng.uniform(s.min, s.max) for name, s in explorer.sliders.items()}
+        explorer.set(**values)
+        assert explorer.readout.values == pytest.approx(explorer.values)
+
+
+def test_moving_a_slider_changes_the_response():
+    explorer = cruise_explorer()
+    y_before = explorer.line_y.get_ydata().copy()
+    mag_before = explorer.line_mag.get_ydata().copy()
+    explorer.set(Kp=3000.0)
+    assert not np.allclose(explorer.line_y.get_ydata(), y_before)
+    assert not np.allclose(explorer.line_mag.get_ydata(), mag_before)
+
+
+def test_unstable_setting_shows_a_banner_and_a_clipped_response():
+    explorer = cruise_explorer()
+    explorer.set(Kp=-1000.0)               # b + Kp < 0: a pole in the right half plane
+    assert not explorer.readout.stable
+    assert explorer.banner.get_visible() and "UNSTABLE" in explorer.banner.get_text()
+    low, high = explorer.ax_y.get_ylim()
+    y = explorer.line_y.get_ydata()
+    assert np.nanmax(y) <= high and np.nanmin(y) >= low
+    assert "UNSTABLE" in explorer._readout_html.value
+    explorer.set(Kp=1200.0)
+    assert explorer.readout.stable and not explorer.banner.get_visible()
+
+
+def test_readouts_match_the_loop():
+    explorer = cruise_explorer()
+    explorer.set(Kp=1200.0, Ki=800.0)
+    readout = explorer.readout
+    # m s^2 + (b + Kp) s + Ki = 1000 s^2 + 1600 s + 800  ->  s = -0.8 ± 0.4 j
+    np.testing.assert_allclose(np.sort_complex(readout.poles), [-0.8 - 0.4j, -0.8 + 0.4j])
+    assert readout.steady_state_error == pytest.approx(0.0, abs=1e-9)
+    assert readout.error_after_disturbance == pytest.approx(0.0, abs=1e-9)
+    explorer.set(Ki=0.0)
+    # P control: e = b/Kp v + R/Kp with v = (Kp V - R)/(b + Kp)
+    v_after = (1200.0 * 20.0 - 15000.0) / 1600.0
+    assert readout is not explorer.readout
+    assert explorer.readout.error_after_disturbance == pytest.approx(20.0 - v_after)
+    assert explorer.readout.steady_state_error == pytest.approx(400.0 * 20.0 / 1600.0)
+    # L = Kp / (m s + b): |L| = 1 at w_c = sqrt(Kp^2 - b^2) / m, phase margin 180° - atan(m w_c / b)
+    w_c = np.sqrt(1200.0**2 - 400.0**2) / 1000.0
+    assert explorer.readout.margins.gain_crossover == pytest.approx(w_c)
+    assert explorer.readout.margins.phase_margin == pytest.approx(180.0 - np.degrees(np.arctan(1000.0 * w_c / 400.0)))
+
+
+def test_controller_errors_show_as_a_message_not_a_traceback():
+    def needs_positive(Kp):
+        if Kp < 1.0:
+            raise ValueError("Kp below 1 is not allowed in this exercise.")
+        return design.pid(Kp)
+    explorer = widgets.loop_explorer(models.cruise_car(), needs_positive, {"Kp": (0.0, 10.0, 5.0)},
+                                     control_input="tau", t_final=20.0)
+    explorer.set(Kp=0.5)
+    assert "not allowed" in explorer.banner.get_text()
+    assert "not allowed" in explorer._readout_html.value
+
+
+@pytest.mark.parametrize("spec, words", [
+    ((1.0, 0.0, 0.5), "low < high"),
+    ((0.0, 1.0, 2.0), "within"),
+    ((0.0, 1.0, 0.5, "log"), "log-scale"),
+    ((0.0, 1.0, 0.5, "cubic"), "scale"),
+    ("fast", "Param"),
+])
+def test_bad_slider_ranges_are_explained(spec, words):
+    with pytest.raises(ValueError, match=words):
+        widgets.loop_explorer(models.cruise_car(), lambda Kp: design.pid(Kp), {"Kp": spec},
+                              control_input="tau")
+
+
+def test_disturbance_needs_an_input():
+    with pytest.raises(ValueError, match="disturbance_input"):
+        widgets.loop_explorer(models.cruise_car(), lambda Kp: design.pid(Kp), {"Kp": (0.0, 1.0, 0.5)},
+                              control_input="tau", disturbance=(1.0, 1.0))
