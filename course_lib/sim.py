@@ -89,12 +89,15 @@ def simulate(A, B, C, D, t, u, x0=None, bound: float = 1e8) -> np.ndarray:
     Ad, Bd = zoh_matrices(A, B, dt)
     forced = (Bd @ u).T          # one row per time step
     states = np.empty((t.size, n))
-    diverged_at = t.size
-    for k in range(t.size):
-        states[k] = x
-        if not np.all(np.abs(x) <= bound):   # also catches nan
-            diverged_at = k
-            break
-        x = Ad @ x + forced[k]
-    states[diverged_at:] = np.nan
+    chunk = 32                   # steps between divergence checks
+    with np.errstate(over="ignore", invalid="ignore"):
+        for start in range(0, t.size, chunk):
+            for k in range(start, min(start + chunk, t.size)):
+                states[k] = x
+                x = Ad @ x + forced[k]
+            block = states[start:k + 1]
+            outside = ~(np.abs(block) <= bound).all(axis=1)   # also catches nan
+            if outside.any():
+                states[start + int(np.argmax(outside)):] = np.nan
+                break
     return C @ states.T + D @ u

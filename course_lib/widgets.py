@@ -12,9 +12,11 @@ slider range for each parameter, it shows
   margins, closed-loop poles.
 
 The figure is built once; moving a slider recomputes the loop with state-space
-numerics on fixed grids and replaces the data of the existing lines. The figure
-is an ipympl canvas of its own (live in JupyterLab whatever backend pyplot
-uses), or with ``renderer="image"`` a PNG image widget redrawn on each move.
+numerics on fixed grids and replaces the data of the existing lines. By default
+the figure is a :class:`~course_lib.live.LiveFigure`: its axes, ticks and
+labels are drawn once and only the moving lines are redrawn per frame, shown as
+an image widget. ``renderer="canvas"`` shows it on an ipympl canvas instead,
+redrawn whole on each move (slower; kept for comparison).
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ from ipympl.backend_nbagg import Canvas, FigureManager
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from . import analysis, loops, plots, sim
+from . import analysis, live, loops, plots, sim
 from ._validate import finite, one_of, positive
 
 __all__ = ["Param", "LoopReadout", "LoopExplorer", "loop_explorer"]
@@ -126,18 +128,6 @@ def _fmt(value: float, unit: str = "", digits: int = 3) -> str:
     return f"{text} {unit}".strip()
 
 
-def _limits(values: np.ndarray, include=(), pad: float = 0.08) -> tuple[float, float]:
-    finite_values = values[np.isfinite(values)]
-    candidates = np.concatenate([finite_values, np.asarray(include, dtype=float)])
-    if candidates.size == 0:
-        return -1.0, 1.0
-    low, high = float(candidates.min()), float(candidates.max())
-    span = high - low
-    if span <= 1e-12 * max(1.0, abs(high)):
-        span = max(1.0, abs(high))
-    return low - pad * span, high + pad * span
-
-
 class LoopExplorer:
     """Live explorer of a unity-feedback loop; build it with :func:`loop_explorer`.
 
@@ -159,8 +149,8 @@ class LoopExplorer:
                  t_final: float | None = None, n_points: int = 601, omega=None,
                  output_label: str = "output y", output_unit: str = "",
                  effort_label: str = "control input u", effort_unit: str = "",
-                 title: str = "", renderer: str = "canvas"):
-        self.renderer = one_of("renderer", renderer, ("canvas", "image"))
+                 title: str = "", renderer: str = "image"):
+        self.renderer = one_of("renderer", renderer, ("image", "canvas"))
         if not isinstance(plant, control.StateSpace):
             plant = control.ss(plant)
         if not callable(controller):
@@ -202,14 +192,16 @@ class LoopExplorer:
             inputs[1] = sim.step_input(self.t, self.disturbance[0], at=self.disturbance[1])
         self._inputs = inputs
 
+        self.readout = None
         self.sliders = {name: p.slider(name) for name, p in self.params.items()}
         self._build_figure()
-        self._readout_html = ipw.HTML(layout=ipw.Layout(min_width="250px"))
+        self._readout_html = ipw.HTML()
         for slider in self.sliders.values():
             slider.observe(self._on_change, names="value")
         header = [ipw.HTML(f"<b>{html.escape(title)}</b>")] if title else []
-        controls = ipw.HBox(list(self.sliders.values()), layout=ipw.Layout(flex_flow="row wrap"))
-        self.widget = ipw.VBox(header + [controls, ipw.HBox([self._view, self._readout_html])])
+        controls = ipw.VBox(list(self.sliders.values()), layout=ipw.Layout(margin="0 24px 0 0"))
+        top = ipw.HBox([controls, self._readout_html], layout=ipw.Layout(flex_flow="row wrap"))
+        self.widget = ipw.VBox(header + [top, self._view])
         self.update()
 
     # -- computation ---------------------------------------------------------------------
@@ -279,22 +271,6 @@ class LoopExplorer:
 
     def _build_figure(self) -> None:
         self.figure = Figure(figsize=(8.2, 4.8), layout="constrained")
-        if self.renderer == "canvas":
-            # An ipympl canvas of our own: live in the browser whatever backend pyplot uses,
-            # so a lab's static figures can stay inline PNGs.
-            canvas = Canvas(self.figure)
-            with warnings.catch_warnings():
-                # ipympl's toolbar passes an argument traitlets deprecates; nothing to act on here.
-                warnings.simplefilter("ignore", DeprecationWarning)
-                FigureManager(canvas, 0)
-            canvas.header_visible = False
-            canvas.footer_visible = False
-            canvas.toolbar_visible = False
-            canvas.resizable = False
-            self._view = canvas
-        else:
-            FigureCanvasAgg(self.figure)
-            self._view = ipw.Image(format="png")
         grid = self.figure.add_gridspec(2, 2, height_ratios=(1.4, 1.0))
         self.ax_y = self.figure.add_subplot(grid[0, 0])
         self.ax_u = self.figure.add_subplot(grid[1, 0], sharex=self.ax_y)
@@ -302,7 +278,7 @@ class LoopExplorer:
         self.ax_phase = self.figure.add_subplot(grid[1, 1], sharex=self.ax_mag)
         y_label, y_unit = self._labels["y"]
         u_label, u_unit = self._labels["u"]
-        plots.time_axes(self.ax_y, y_label, y_unit, title="closed-loop step response", xlabel="")
+        plots.time_axes(self.ax_y, y_label, y_unit, xlabel="")
         plots.time_axes(self.ax_u, u_label, u_unit)
         plots.bode_axes(self.ax_mag, self.ax_phase, title="loop transfer L = C·P")
         for ax in (self.ax_y, self.ax_u):
@@ -317,7 +293,11 @@ class LoopExplorer:
             for ax in (self.ax_y, self.ax_u):
                 ax.axvline(self.disturbance[1], color="C3", linewidth=0.9, linestyle=":")
             self.ax_y.plot([], [], color="C3", linewidth=0.9, linestyle=":", label="disturbance on")
-        self.ax_y.legend(loc="lower right")
+        self.ax_y.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncols=3, frameon=False,
+                         fontsize=8, borderaxespad=0.2, handlelength=1.6)
+        for ax in (self.ax_y, self.ax_u, self.ax_mag):
+            # Short tick labels (with a ×10^n offset) keep the axes from jumping as limits change.
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
         self.line_mag, = self.ax_mag.semilogx(self.omega, np.zeros_like(self.omega))
         self.line_phase, = self.ax_phase.semilogx(self.omega, np.zeros_like(self.omega))
         self.ax_mag.axhline(0.0, color="0.3", linewidth=0.9)
@@ -328,12 +308,34 @@ class LoopExplorer:
             0.5, 0.5, "", transform=self.ax_y.transAxes, ha="center", va="center",
             fontsize=12, fontweight="bold", color="white", visible=False,
             bbox=dict(boxstyle="round", facecolor="#c62828", edgecolor="none", alpha=0.92))
+        moving = [self.line_y, self.line_u, self.line_mag, self.line_phase, self.marker_pm, self.marker_gm,
+                  self.banner]
+        if self.renderer == "image":
+            self._live = live.LiveFigure(self.figure, moving)
+            self._view = self._live.widget
+        else:
+            # An ipympl canvas of our own, live whatever backend pyplot uses; the whole figure
+            # is redrawn on every change.
+            canvas = Canvas(self.figure)
+            with warnings.catch_warnings():
+                # ipympl's toolbar passes an argument traitlets deprecates; nothing to act on here.
+                warnings.simplefilter("ignore", DeprecationWarning)
+                FigureManager(canvas, 0)
+            canvas.header_visible = False
+            canvas.footer_visible = False
+            canvas.toolbar_visible = False
+            canvas.resizable = False
+            self._view = canvas
+
+    def _shown_limits(self, ax) -> tuple[float, float] | None:
+        """The y-limits on screen, or None before the first frame (matplotlib's defaults)."""
+        return ax.get_ylim() if getattr(self, "readout", None) is not None else None
 
     def _draw(self, readout: LoopReadout, outputs: np.ndarray, loop_response: np.ndarray) -> None:
         y, u = outputs[0], outputs[1]
         if readout.stable:
-            y_limits = _limits(y, include=(0.0, self.reference))
-            u_limits = _limits(u, include=(0.0,))
+            y_limits = live.steady_limits(self._shown_limits(self.ax_y), y, include=(0.0, self.reference))
+            u_limits = live.steady_limits(self._shown_limits(self.ax_u), u, include=(0.0,))
             self.banner.set_visible(False)
         else:
             scale = abs(self.reference) if self.reference else 1.0
@@ -341,7 +343,7 @@ class LoopExplorer:
             # Effort axis: scaled to the part of the run before the output left the window.
             inside = np.isfinite(y) & (y >= y_limits[0]) & (y <= y_limits[1])
             first_out = int(np.argmin(inside)) if not inside.all() else y.size
-            u_limits = _limits(u[:max(first_out, 2)], include=(0.0,), pad=0.3)
+            u_limits = live.steady_limits(self._shown_limits(self.ax_u), u[:max(first_out, 2)], include=(0.0,), pad=0.3)
             text = readout.message or "UNSTABLE closed loop — response clipped"
             self.banner.set_text(text if len(text) < 60 else text[:57] + "…")
             self.banner.set_visible(True)
@@ -359,8 +361,11 @@ class LoopExplorer:
         magnitude_db = np.clip(magnitude_db, -200.0, 200.0)
         self.line_mag.set_ydata(magnitude_db)
         self.line_phase.set_ydata(phase_deg)
-        self.ax_mag.set_ylim(*_limits(magnitude_db, include=(0.0,)))
-        phase_low, phase_high = _limits(phase_deg, include=(-180.0,), pad=0.0)
+        self.ax_mag.set_ylim(*live.steady_limits(self._shown_limits(self.ax_mag), magnitude_db, include=(0.0,)))
+        phase_finite = phase_deg[np.isfinite(phase_deg)]
+        phase_low = min(-180.0, phase_finite.min()) if phase_finite.size else -180.0
+        phase_high = max(-180.0, phase_finite.max()) if phase_finite.size else 0.0
+        # Phase limits on a 45° raster: they change only when the curve crosses one.
         self.ax_phase.set_ylim(45.0 * np.floor(phase_low / 45.0) - 10, 45.0 * np.ceil(phase_high / 45.0) + 10)
         margins = readout.margins
         if margins is not None and np.isfinite(margins.gain_crossover) and np.isfinite(margins.phase_margin):
@@ -402,9 +407,9 @@ class LoopExplorer:
                 ("crossover ω_c", _fmt(margins.gain_crossover, "rad/s")),
             ]
         rows.append(("closed-loop poles", html.escape(analysis.format_poles(readout.poles))))
-        body = "".join(f"<tr><td style='padding-right:10px'>{name}</td><td><b>{value}</b></td></tr>"
-                       for name, value in rows)
-        return f"<table style='font-size:13px;line-height:1.35'>{body}</table>"
+        cells = "".join(f"<span style='color:#555'>{name}</span><b>{value}</b>" for name, value in rows)
+        return ("<div style='display:grid;grid-template-columns:repeat(3, max-content max-content);"
+                f"column-gap:10px;row-gap:2px;font-size:13px;line-height:1.35'>{cells}</div>")
 
     # -- wiring --------------------------------------------------------------------------
 
@@ -416,14 +421,14 @@ class LoopExplorer:
     def update(self) -> None:
         """Recompute for the current slider values and redraw."""
         readout, outputs, loop_response = self.evaluate(self.values)
-        self.readout = readout
         self._draw(readout, outputs, loop_response)
+        self.readout = readout
         self._readout_html.value = self._readout_table(readout)
         self._render()
 
     def _render(self) -> None:
-        if isinstance(self._view, ipw.Image):
-            self._view.value = _png_bytes(self.figure)
+        if self.renderer == "image":
+            self._live.render()
         else:
             self.figure.canvas.draw_idle()
 
@@ -440,13 +445,6 @@ class LoopExplorer:
     def _ipython_display_(self):
         from IPython.display import display
         display(self.widget)
-
-
-def _png_bytes(figure: Figure) -> bytes:
-    from io import BytesIO
-    buffer = BytesIO()
-    figure.savefig(buffer, format="png")
-    return buffer.getvalue()
 
 
 def loop_explorer(plant, controller: Callable[..., control.LTI], params: Mapping, **options) -> LoopExplorer:
@@ -469,8 +467,8 @@ def loop_explorer(plant, controller: Callable[..., control.LTI], params: Mapping
         switch-on time in s); ``t_final`` (s) and ``n_points``; ``omega``
         (lowest, highest frequency in rad/s); ``output_label``/``output_unit``,
         ``effort_label``/``effort_unit`` for the axes; ``title``; ``renderer``
-        (``"canvas"``: a live ipympl canvas, the default; ``"image"``: a PNG
-        image widget).
+        (``"image"``, the default: a :class:`~course_lib.live.LiveFigure`;
+        ``"canvas"``: an ipympl canvas redrawn whole).
 
     Returns
     -------

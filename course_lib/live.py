@@ -1,0 +1,152 @@
+"""A matplotlib figure that redraws fast enough to follow a slider.
+
+Drawing a whole figure with matplotlib costs 150–300 ms, most of it in tick
+labels, titles and layout that do not change while a slider moves. A
+:class:`LiveFigure` draws those parts once into a cached background, and on each
+update pastes the background back and draws only the artists that move (the
+response lines, markers), then sends the pixels to the browser as a PNG in an
+``ipywidgets.Image``. The background is redrawn only when something in it
+changes — an axis limit, or the visibility or text of a banner — which
+:func:`steady_limits` keeps rare while the user drags.
+
+Because the image is an ordinary widget value, the last state of the figure is
+also what a saved notebook shows.
+"""
+
+from __future__ import annotations
+
+from io import BytesIO
+
+import ipywidgets as ipw
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from PIL import Image
+
+__all__ = ["LiveFigure", "steady_limits"]
+
+
+class LiveFigure:
+    """Show ``figure`` in an image widget, redrawing only its ``moving`` artists per frame.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        The figure, with all artists created. It is given an Agg canvas; its
+        layout engine (if any) runs on each background draw, so tick labels that
+        grow wider still fit.
+    moving : sequence of matplotlib artists
+        The artists whose data change from frame to frame, drawn in this order on
+        top of the background (put a banner last); everything else is background.
+    watched : sequence of matplotlib.text.Text, optional
+        Background texts that may change (a banner): a change of their text or
+        visibility redraws the background.
+
+    Attributes
+    ----------
+    widget : ipywidgets.Image
+        The view to put into a layout.
+    full_draws : int
+        How many times the background had to be drawn (for the benchmark).
+    """
+
+    def __init__(self, figure: Figure, moving, watched=()):
+        self.figure = figure
+        self.watched = list(watched)
+        self.canvas = FigureCanvasAgg(figure)
+        self.moving = list(moving)
+        self.widget = ipw.Image(format="png", layout=ipw.Layout(max_width="100%", height="auto"))
+        self.full_draws = 0
+        self._background = None
+        self._background_key = None
+
+    def _key(self) -> tuple:
+        """Everything that, when it changes, makes the cached background stale."""
+        state = []
+        for ax in self.figure.axes:
+            state += [*ax.get_xlim(), *ax.get_ylim()]
+        for text in self.watched:
+            state += [text.get_visible(), text.get_text()]
+        return tuple(state)
+
+    def _draw_background(self) -> None:
+        visible = [artist.get_visible() for artist in self.moving]
+        for artist in self.moving:
+            artist.set_visible(False)
+        self.canvas.draw()
+        self._background = self.canvas.copy_from_bbox(self.figure.bbox)
+        for artist, was_visible in zip(self.moving, visible):
+            artist.set_visible(was_visible)
+        self.full_draws += 1
+
+    def render(self) -> None:
+        """Draw the current state of the figure into the widget."""
+        key = self._key()
+        if self._background is None or key != self._background_key:
+            self._draw_background()
+            self._background_key = self._key()
+        else:
+            self.canvas.restore_region(self._background)
+        renderer = self.canvas.get_renderer()
+        for artist in self.moving:
+            if artist.get_visible():
+                artist.draw(renderer)
+        self.widget.value = self.png()
+
+    def png(self) -> bytes:
+        """The canvas as PNG bytes (fast compression: this runs on every frame)."""
+        width, height = self.canvas.get_width_height()
+        pixels = np.asarray(self.canvas.buffer_rgba())
+        buffer = BytesIO()
+        Image.frombuffer("RGBA", (width, height), pixels, "raw", "RGBA", 0, 1).convert("RGB").save(
+            buffer, format="png", compress_level=1)
+        return buffer.getvalue()
+
+
+def steady_limits(current: tuple[float, float] | None, values, include=(), pad: float = 0.08,
+                  fill: float = 0.35, grow: float = 0.3) -> tuple[float, float]:
+    """Axis limits that follow the data but stay put while they still fit it well.
+
+    Keeps ``current`` when every finite value (and every value of ``include``)
+    lies inside it and the data span at least ``fill`` of it; otherwise returns
+    the data range widened by ``grow`` on each side (by ``pad`` the first time,
+    when there are no current limits), leaving room for the data to move on.
+    Redrawing an axis is what costs time, so limits that change only now and
+    then keep a slider fast.
+
+    Parameters
+    ----------
+    current : tuple of float or None
+        The limits shown now.
+    values : array_like
+        The data to show; non-finite values are ignored.
+    include : sequence of float, optional
+        Values that must be inside the limits (for example 0 and the reference).
+    pad : float, optional
+        Margin on each side as a fraction of the data span, for the first limits.
+    grow : float, optional
+        Margin on each side when the limits have to change.
+    fill : float, optional
+        Smallest fraction of the limits the data may span before they shrink.
+
+    Returns
+    -------
+    tuple of float
+    """
+    values = np.asarray(values, dtype=float)
+    data = np.concatenate([values[np.isfinite(values)], np.asarray(include, dtype=float)])
+    if data.size == 0:
+        return current if current is not None else (-1.0, 1.0)
+    low, high = float(data.min()), float(data.max())
+    span = high - low
+    if span <= 1e-12 * max(1.0, abs(high)):
+        span = max(1.0, abs(high))
+        low, high = low - 0.5 * span, high + 0.5 * span
+        span = high - low
+    if current is None:
+        return low - pad * span, high + pad * span
+    current_low, current_high = current
+    fits = current_low <= low and high <= current_high
+    if fits and span >= fill * (current_high - current_low):
+        return current
+    return low - grow * span, high + grow * span

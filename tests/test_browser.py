@@ -1,0 +1,226 @@
+"""End to end: each lab in a real JupyterLab, driven by headless Chromium as a student would.
+
+JupyterLab serves a copy of the labs on a free local port. For every lab the test
+opens it, checks that no kernel picker appears, runs all cells, checks that no
+cell shows an error or a traceback, then presses a key on the first slider of
+every explorer and waits until the explorer's plot pixels change.
+
+Needs Chromium (Debian's ``chromium`` package, at /usr/bin/chromium, or the path
+in the COURSE_LABS_CHROMIUM environment variable). Without it the tests skip,
+saying how to enable them; in CI (CI=true) a missing browser is a failure.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import socket
+import statistics
+import subprocess
+import sys
+import time
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+LABS = Path(__file__).resolve().parents[1] / "labs"
+NOTEBOOKS = sorted(p.relative_to(LABS) for p in LABS.rglob("*.ipynb") if ".ipynb_checkpoints" not in p.parts)
+CHROMIUM = os.environ.get("COURSE_LABS_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+pytestmark = pytest.mark.browser
+
+
+def _browser_or_skip() -> str:
+    if Path(CHROMIUM).exists():
+        return CHROMIUM
+    message = (f"no Chromium at {CHROMIUM}: install it (Debian/Ubuntu: `sudo apt-get install chromium`) "
+               "or set COURSE_LABS_CHROMIUM to its path to run the browser tests")
+    if os.environ.get("CI"):
+        pytest.fail(message)
+    pytest.skip(message)
+
+
+def _free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+@pytest.fixture(scope="module")
+def lab_server(tmp_path_factory):
+    """A JupyterLab on a copy of the labs; yields its base URL."""
+    _browser_or_skip()
+    root = tmp_path_factory.mktemp("labs")
+    shutil.copytree(LABS, root, dirs_exist_ok=True)
+    port = _free_port()
+    env = dict(os.environ, JUPYTER_PREFER_ENV_PATH="1")
+    command = [sys.executable, "-m", "jupyter", "lab", "--no-browser", f"--port={port}",
+               "--ServerApp.ip=127.0.0.1", "--allow-root", "--IdentityProvider.token=", "--ServerApp.password=",
+               "--ServerApp.disable_check_xsrf=True", "--LabApp.expose_app_in_browser=True",
+               f"--LabApp.workspaces_dir={tmp_path_factory.mktemp('workspaces')}",
+               f"--ServerApp.root_dir={root}"]
+    log = open(root / "jupyterlab.log", "w")
+    server = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env)
+    url = f"http://127.0.0.1:{port}"
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            try:
+                urllib.request.urlopen(f"{url}/api/status", timeout=2)
+                break
+            except OSError:
+                if server.poll() is not None or time.monotonic() > deadline:
+                    pytest.fail(f"JupyterLab did not start:\n{(root / 'jupyterlab.log').read_text()[-2000:]}")
+                time.sleep(0.3)
+        yield url
+    finally:
+        server.terminate()
+        try:
+            server.wait(timeout=15)
+        except subprocess.TimeoutExpired:
+            server.kill()
+        log.close()
+
+
+@pytest.fixture(scope="module")
+def browser(lab_server):
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        chromium = playwright.chromium.launch(executable_path=_browser_or_skip(), headless=True,
+                                              args=CHROMIUM_FLAGS)
+        yield chromium
+        chromium.close()
+
+
+NOTEBOOK = ".jp-NotebookPanel:not(.lm-mod-hidden)"
+# An explorer's figure: an image widget (course_lib.live) or an ipympl canvas.
+PLOT = "img.widget-image, .jupyter-matplotlib-canvas-div canvas"
+
+
+KERNEL_IDLE = """() => {
+    const panel = window.jupyterapp.shell.currentWidget;
+    const kernel = panel && panel.sessionContext && panel.sessionContext.session
+                   && panel.sessionContext.session.kernel;
+    return !!kernel && kernel.status === 'idle';
+}"""
+
+ALL_CELLS_RAN = """() => {
+    const panel = window.jupyterapp.shell.currentWidget;
+    const cells = panel.content.model.cells;
+    for (let i = 0; i < cells.length; i++) {
+        const cell = cells.get(i);
+        if (cell.type === 'code' && !cell.executionCount) return false;
+    }
+    return panel.sessionContext.session.kernel.status === 'idle';
+}"""
+
+# Error outputs and anything written to stderr, read from the notebook model (cells that are
+# scrolled out of view may not be in the page).
+ERRORS_IN_MODEL = """() => {
+    const cells = window.jupyterapp.shell.currentWidget.content.model.cells;
+    const found = [];
+    for (let i = 0; i < cells.length; i++) {
+        const cell = cells.get(i);
+        if (cell.type !== 'code') continue;
+        for (let j = 0; j < cell.outputs.length; j++) {
+            const output = cell.outputs.get(j).toJSON();
+            if (output.output_type === 'error') found.push(`cell ${i}: ${output.ename}: ${output.evalue}`);
+            if (output.output_type === 'stream' && output.name === 'stderr')
+                found.push(`cell ${i}: stderr: ${String(output.text).slice(0, 300)}`);
+        }
+    }
+    return found;
+}"""
+
+
+def _run_all_cells(page) -> None:
+    page.wait_for_function(KERNEL_IDLE, timeout=60_000)
+    page.evaluate("() => window.jupyterapp.commands.execute('notebook:clear-all-cell-outputs')")
+    # Started, not awaited: the command's promise resolves only when every cell has run.
+    page.evaluate("() => { window.jupyterapp.commands.execute('notebook:run-all-cells'); }")
+    page.wait_for_function(ALL_CELLS_RAN, timeout=120_000)
+
+
+def _errors_shown(page) -> list[str]:
+    return page.evaluate(ERRORS_IN_MODEL)
+
+
+def _explorer_cells(notebook: Path) -> int:
+    """How many cells of the lab build an explorer (call ``widgets.<something>_explorer(``)."""
+    import nbformat
+
+    nb = nbformat.read(LABS / notebook, as_version=4)
+    return sum(1 for cell in nb.cells
+               if cell.cell_type == "code" and re.search(r"\bwidgets\.\w+_explorer\(", cell.source))
+
+
+# Press a key on the slider handle inside the page and resolve with the milliseconds until the plot
+# shows new pixels: for an image, until its new source is decoded and painted; for a canvas,
+# until its pixels differ.
+PRESS_AND_TIME = """async ([handle, plot, key]) => {
+    const frame = () => new Promise(resolve => requestAnimationFrame(() => resolve()));
+    const pixels = () => {
+        if (plot.tagName === 'IMG') return plot.src;
+        return plot.getContext('2d').getImageData(0, 0, plot.width, plot.height).data.join(',');
+    };
+    const before = pixels();
+    const start = performance.now();
+    handle.dispatchEvent(new KeyboardEvent('keydown', {key, bubbles: true, cancelable: true}));
+    while (performance.now() - start < 10000) {
+        await frame();
+        if (pixels() !== before) {
+            if (plot.tagName === 'IMG') { await plot.decode(); await frame(); }
+            return performance.now() - start;
+        }
+    }
+    return -1;
+}"""
+
+
+def _press_and_time(slider, plot, key: str) -> float:
+    """Press ``key`` on ``slider``; seconds until the pixels of ``plot`` change."""
+    elapsed = slider.page.evaluate(PRESS_AND_TIME, [slider.element_handle(), plot.element_handle(), key])
+    if elapsed < 0:
+        pytest.fail(f"the plot did not change within 10 s of pressing {key} on a slider")
+    return elapsed / 1e3
+
+
+@pytest.mark.parametrize("notebook", NOTEBOOKS, ids=[str(n) for n in NOTEBOOKS])
+def test_lab_runs_in_jupyterlab_and_its_explorers_redraw(lab_server, browser, notebook):
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    try:
+        page.goto(f"{lab_server}/lab/tree/{notebook.as_posix()}?reset", wait_until="domcontentloaded")
+        page.wait_for_selector(NOTEBOOK, timeout=60_000)
+        assert page.locator(".jp-Dialog").count() == 0, "JupyterLab asked to select a kernel"
+        _run_all_cells(page)
+        errors = _errors_shown(page)
+        assert not errors, f"{notebook}: cells show errors or warnings: {errors}"
+
+        explorers = page.locator(f"{NOTEBOOK} .jp-OutputArea-output .widget-vbox:has(.noUi-handle)"
+                                 f":has({PLOT})")
+        expected = _explorer_cells(notebook)
+        if expected:
+            explorers.nth(expected - 1).wait_for(state="attached", timeout=30_000)
+        assert explorers.count() == expected, f"{expected} explorers expected, {explorers.count()} rendered"
+        explorers = [explorers.nth(i) for i in range(explorers.count())]
+        timings = []
+        for explorer in explorers:
+            explorer.scroll_into_view_if_needed()
+            plot = explorer.locator(PLOT).first
+            plot.wait_for(state="visible", timeout=30_000)
+            handle = explorer.locator(".noUi-handle").first
+            handle.focus()
+            for key in ("ArrowRight", "ArrowLeft", "ArrowLeft", "ArrowRight", "ArrowRight"):
+                timings.append(_press_and_time(handle, plot, key))
+                page.wait_for_timeout(150)
+        assert not _errors_shown(page), f"{notebook}: moving a slider produced an error"
+        if timings:
+            print(f"\n{notebook}: {len(explorers)} explorer(s); key press to changed pixels "
+                  f"median {1e3 * statistics.median(timings):.0f} ms, max {1e3 * max(timings):.0f} ms")
+    finally:
+        page.close()
