@@ -1,0 +1,79 @@
+"""The live figure draws what a full redraw draws, and redraws its background rarely."""
+
+import io
+
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+from PIL import Image
+
+from course_lib import live
+
+
+def make_figure():
+    figure = Figure(figsize=(4.0, 3.0), layout="constrained")
+    ax = figure.add_subplot()
+    ax.set_title("static title")
+    ax.set_xlim(0, 1)
+    ax.set_ylim(-2, 2)
+    line, = ax.plot(np.linspace(0, 1, 50), np.zeros(50))
+    return figure, ax, line
+
+
+def pixels(png: bytes) -> np.ndarray:
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def test_frames_equal_a_full_redraw():
+    figure, ax, line = make_figure()
+    view = live.LiveFigure(figure, [line])
+    view.render()
+    for phase in np.linspace(0, 3, 4):
+        line.set_ydata(np.sin(2 * np.pi * np.linspace(0, 1, 50) + phase))
+        view.render()
+        fast = pixels(view.widget.value)
+        view.canvas.draw()            # what matplotlib draws from scratch
+        full = pixels(view.png())
+        # The moving line is drawn over the axes frame, a full draw puts the frame on top:
+        # those few crossing pixels may differ, nothing else.
+        differing = np.any(fast != full, axis=2)
+        assert differing.mean() < 1e-3
+    assert view.full_draws == 1
+
+
+def test_background_is_redrawn_when_limits_change():
+    figure, ax, line = make_figure()
+    view = live.LiveFigure(figure, [line])
+    view.render()
+    line.set_ydata(np.full(50, 1.0))
+    view.render()
+    assert view.full_draws == 1
+    ax.set_ylim(-5, 5)
+    view.render()
+    assert view.full_draws == 2
+
+
+def test_watched_text_changes_redraw_the_background():
+    figure, ax, line = make_figure()
+    banner = ax.text(0.5, 0.5, "", transform=ax.transAxes)
+    view = live.LiveFigure(figure, [line], watched=[banner])
+    view.render()
+    banner.set_text("UNSTABLE")
+    view.render()
+    assert view.full_draws == 2
+
+
+@pytest.mark.parametrize("current, values, expected", [
+    (None, [0.0, 10.0], (-0.8, 10.8)),                 # first limits: data with 8 % margins
+    ((-1.0, 11.0), [0.0, 9.0], (-1.0, 11.0)),          # still fits well: unchanged
+    ((-1.0, 11.0), [0.0, 20.0], (-6.0, 26.0)),         # too small: grown with room to move
+    ((-100.0, 100.0), [0.0, 1.0], (-0.3, 1.3)),        # data shrank below 35 %: follow it
+])
+def test_steady_limits(current, values, expected):
+    assert live.steady_limits(current, values) == pytest.approx(expected)
+
+
+def test_steady_limits_ignore_non_finite_values_and_keep_includes():
+    low, high = live.steady_limits(None, [np.nan, np.inf, 2.0, 3.0], include=(0.0,))
+    assert low < 0.0 and high > 3.0
+    assert live.steady_limits((0.0, 1.0), [np.nan]) == (0.0, 1.0)
