@@ -1,0 +1,148 @@
+"""The student version of a lab: solutions out, everything else kept.
+
+:func:`release_labs` writes, for each instructor notebook, a notebook of the
+same name into the output folder in which
+
+- every solution region (``# BEGIN SOLUTION`` ... ``# END SOLUTION``) is
+  replaced by a line raising ``NotImplementedError`` that names the exercise;
+- exercise and check cells have no outputs and no execution counts;
+- all other cells, their outputs, and all metadata (widget state included)
+  are unchanged.
+
+All labs are checked before anything is written, so an error leaves the
+output folder as it was.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import nbformat
+from nbformat import NotebookNode
+
+from .notebooks import EXERCISE_TAG, cell_tags, exercise_id, is_claimed_check
+from .solutions import SolutionMarkerError, find_solution_regions, strip_solutions
+
+__all__ = ["ReleaseError", "ReleasedLab", "release_labs", "released_notebook"]
+
+
+class ReleaseError(ValueError):
+    """A lab cannot be released safely (bad markers, unreadable file, or an output folder that would overwrite it)."""
+
+
+@dataclass
+class ReleasedLab:
+    """A lab's student version, not yet written.
+
+    Attributes
+    ----------
+    source : Path
+        The instructor's notebook.
+    notebook : NotebookNode
+        The student version.
+    removed_lines : list of str
+        Every line of every solution region (markers excluded).
+    warnings : list of str
+        Things the instructor should look at, e.g. an exercise without solution region.
+    """
+
+    source: Path
+    notebook: NotebookNode
+    removed_lines: list[str] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)
+
+
+def _clear_outputs(cell: NotebookNode) -> None:
+    cell.outputs = []
+    cell.execution_count = None
+
+
+def released_notebook(source: Path) -> ReleasedLab:
+    """Build the student version of one lab notebook.
+
+    Parameters
+    ----------
+    source : Path
+        The instructor's executed ``.ipynb``.
+
+    Returns
+    -------
+    ReleasedLab
+
+    Raises
+    ------
+    ReleaseError
+        When the file cannot be read, or a cell's solution markers are
+        unbalanced or malformed, or a markdown/raw cell contains a marker.
+    """
+    if source.suffix != ".ipynb" or not source.is_file():
+        raise ReleaseError(f"not a lab notebook (.ipynb file): {source}")
+    try:
+        notebook = nbformat.read(source, as_version=4)
+    except Exception as error:  # nbformat raises many kinds for malformed files
+        raise ReleaseError(f"cannot read {source}: {error}") from None
+    released = ReleasedLab(source, copy.deepcopy(notebook))
+    for number, cell in enumerate(released.notebook.cells, start=1):
+        exercise = exercise_id(cell)
+        where = f"{source}, cell {number}" + (f" (exercise {exercise})" if exercise else "")
+        try:
+            if cell.cell_type != "code":
+                if find_solution_regions(cell.source):
+                    raise SolutionMarkerError("solution markers are only supported in code cells")
+                continue
+            cell.source, removed = strip_solutions(cell.source, exercise or f"cell {number}")
+        except SolutionMarkerError as error:
+            raise ReleaseError(f"{where}: {error}") from None
+        released.removed_lines.extend(removed)
+        is_exercise = exercise is not None or EXERCISE_TAG in cell_tags(cell)
+        if is_exercise and not removed:
+            released.warnings.append(f"{where}: exercise cell without a solution region, released unchanged")
+        if removed and not is_exercise:
+            released.warnings.append(f"{where}: solution region in a cell that is not an exercise")
+        if is_exercise or is_claimed_check(cell):
+            _clear_outputs(cell)
+    return released
+
+
+def release_labs(sources: Sequence[Path], out_dir: Path) -> list[ReleasedLab]:
+    """Write the student version of each lab into ``out_dir``, under the same file name.
+
+    Parameters
+    ----------
+    sources : sequence of Path
+        The instructor's notebooks.
+    out_dir : Path
+        The folder to write into (created if missing). It must not be the
+        folder of any source, which would overwrite the instructor's file.
+
+    Returns
+    -------
+    list of ReleasedLab
+        What was written, in the order given (for warnings and checks).
+
+    Raises
+    ------
+    ReleaseError
+        See :func:`released_notebook`; also for an output folder that holds a
+        source, or two sources with the same file name. Nothing is written then.
+    """
+    target = out_dir.resolve()
+    names: dict[str, Path] = {}
+    for source in sources:
+        if source.resolve().parent == target:
+            raise ReleaseError(f"the output folder {out_dir} holds the lab {source}: releasing there "
+                               "would overwrite the instructor's notebook; choose another --out folder")
+        if source.name in names:
+            raise ReleaseError(f"{names[source.name]} and {source} have the same file name and would "
+                               "overwrite each other in the output folder")
+        names[source.name] = source
+    if target.exists() and not target.is_dir():
+        raise ReleaseError(f"the output {out_dir} exists and is not a folder")
+    released = [released_notebook(source) for source in sources]
+    target.mkdir(parents=True, exist_ok=True)
+    for lab in released:
+        nbformat.write(lab.notebook, target / lab.source.name)
+    return released

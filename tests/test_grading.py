@@ -1,0 +1,489 @@
+"""The instructor workflow: ``course-lab release`` and ``course-lab grade``.
+
+The planted submissions are made in a temporary folder from the small fixture
+lab ``tests/fixtures/grading/99_grading_fixture.ipynb`` (three exercises worth
+2, 3 and 1.5 points; regenerate it from its ``.py`` source with
+``python tools/execute_labs.py tests/fixtures/grading/99_grading_fixture.py``).
+One run of ``course-lab grade`` grades them all; most tests below read its
+gradebook and feedback. Tests in classes are independent of it, so pytest-xdist
+(``--dist loadscope``) can run them on the other worker meanwhile.
+"""
+
+from __future__ import annotations
+
+import copy
+import csv
+import hashlib
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+from types import SimpleNamespace
+
+import nbclient
+import nbformat
+import pytest
+
+from course_lib.cli import main
+from course_lib.grading import RunOptions, grade_submission, load_lab, release_labs
+from course_lib.grading.gradebook import feedback_names, submission_labels
+from course_lib.grading.prepare import check_same_lab, prepare_submission
+from course_lib.grading.solutions import SolutionMarkerError, find_solution_regions, strip_solutions
+
+REPO = Path(__file__).resolve().parents[1]
+LAB = Path(__file__).parent / "fixtures" / "grading" / "99_grading_fixture.ipynb"
+REAL_LAB = REPO / "labs" / "01_introduction.ipynb"
+IDS = ["99.task1", "99.task2", "99.task3"]
+CELL_TIMEOUT = 3  # seconds; every cell of the fixture takes milliseconds
+
+# Submission paths as given on the command line (relative to the class folder), and the row
+# expected for each: submission, 99.task1, 99.task2, 99.task3, total, max, status.
+EXPECTED_ROWS = [
+    ["submissions/complete.ipynb", "2", "3", "1.5", "6.5", "6.5", "ok"],
+    ["untouched.ipynb", "0", "0", "0", "0", "6.5", "ok"],
+    ["wrong_answer.ipynb", "2", "0", "1.5", "3.5", "6.5", "ok"],
+    ["endless_loop.ipynb", "2", "0", "1.5", "3.5", "6.5", "ok"],
+    ["essay.pdf", "", "", "", "", "6.5", "not a notebook"],
+    ["broken.ipynb", "", "", "", "", "6.5", "invalid JSON"],
+    ["edited_check.ipynb", "0", "3", "1.5", "4.5", "6.5", "ok"],
+    ["deleted_checks.ipynb", "2", "3", "1.5", "6.5", "6.5", "ok"],
+    ["reordered.ipynb", "2", "3", "1.5", "6.5", "6.5", "ok"],
+    ["missing_exercise.ipynb", "2", "3", "0", "5", "6.5", "ok"],
+    ["other_lab.ipynb", "", "", "", "", "6.5", "wrong lab"],
+    ["stripped.ipynb", "", "", "", "", "6.5", "ids missing"],
+    ["crash.ipynb", "2", "0", "0", "2", "6.5", "kernel died"],
+    ["submissions/section-b/complete.ipynb", "2", "0", "1.5", "3.5", "6.5", "ok"],
+    ["absent.ipynb", "", "", "", "", "6.5", "not found"],
+]
+
+
+def course_lab(*args: object, cwd: Path, timeout: float = 240) -> subprocess.CompletedProcess:
+    """Run ``course-lab`` in a process of its own, as an instructor would."""
+    return subprocess.run([sys.executable, "-m", "course_lib.cli", *map(str, args)], cwd=cwd,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture
+def cli(capsys, monkeypatch):
+    """Run ``course-lab`` in this process (faster): ``cli(*args, cwd=...)`` gives ``(exit code, stdout, stderr)``."""
+    def run(*args: object, cwd: Path) -> tuple[int, str, str]:
+        monkeypatch.chdir(cwd)
+        try:
+            code = main([str(arg) for arg in args])
+        except SystemExit as exit:  # argparse's usage errors
+            code = exit.code
+        captured = capsys.readouterr()
+        return code, captured.out, captured.err
+    return run
+
+
+def solution_lines(path: Path) -> list[str]:
+    """Every non-blank line between the solution markers of a notebook, found without the grader's code."""
+    lines, inside = [], False
+    for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
+        source = "".join(cell["source"]) if isinstance(cell["source"], list) else cell["source"]
+        for line in source.splitlines():
+            if line.strip() in ("# BEGIN SOLUTION", "# END SOLUTION"):
+                inside = line.strip() == "# BEGIN SOLUTION"
+            elif inside and line.strip():
+                lines.append(line.strip())
+    return lines
+
+
+def fingerprint(folder: Path) -> dict[str, tuple[str, int]]:
+    """SHA-256 and modification time (ns) of every file under ``folder``."""
+    return {str(path.relative_to(folder)): (hashlib.sha256(path.read_bytes()).hexdigest(), path.stat().st_mtime_ns)
+            for path in sorted(folder.rglob("*")) if path.is_file()}
+
+
+# -- planting submissions ------------------------------------------------------------------------
+
+def lab_notebook() -> nbformat.NotebookNode:
+    return nbformat.read(LAB, as_version=4)
+
+
+def find_cell(notebook, *, exercise: str | None = None, check: str | None = None) -> int:
+    for index, cell in enumerate(notebook.cells):
+        if exercise and cell.metadata.get("exercise") == exercise:
+            return index
+        if check and cell.metadata.get("grade", {}).get("id") == check:
+            return index
+    raise LookupError(exercise or check)
+
+
+def with_exercise(notebook, exercise: str, source: str):
+    notebook.cells[find_cell(notebook, exercise=exercise)].source = source
+    return notebook
+
+
+def without_checks(notebook):
+    notebook.cells = [cell for cell in notebook.cells if "grade" not in cell.metadata]
+    return notebook
+
+
+def reordered(notebook):
+    """Task 3 moved before task 2, a scratch cell inserted, the title made raw and check 1 made markdown."""
+    cells = notebook.cells
+    task2, task3 = cells[5:8], cells[8:11]
+    assert [cell.metadata.get("exercise") for cell in task2 + task3] == [None, "99.task2", None, None, "99.task3", None]
+    scratch = nbformat.v4.new_code_cell("scratch = [clamp(x, 0.0, 1.0) for x in (-2.0, 2.0)]\nprint(scratch)")
+    title = nbformat.v4.new_raw_cell(cells[0].source)
+    check1 = nbformat.v4.new_markdown_cell(cells[4].source, metadata=cells[4].metadata)
+    notebook.cells = [title, *cells[1:4], check1, *task3, *task2[:2], scratch, task2[2], *cells[11:]]
+    return notebook
+
+
+def other_lab():
+    notebook = nbformat.v4.new_notebook()
+    notebook.cells = [
+        nbformat.v4.new_markdown_cell("# Lab 02: root locus"),
+        nbformat.v4.new_code_cell("gain = 1.0", metadata={"tags": ["exercise"], "exercise": "02.task1"}),
+        nbformat.v4.new_code_cell("assert gain > 0", metadata={"tags": ["check"],
+                                                              "grade": {"id": "02.task1", "points": 1}}),
+    ]
+    return notebook
+
+
+def stripped(notebook):
+    for cell in notebook.cells:
+        cell.metadata = {}
+    return notebook
+
+
+def plant_submissions(folder: Path) -> list[str]:
+    """Write the planted submissions under ``folder/submissions``; return their paths as given."""
+    out = folder / "submissions"
+    (out / "section-b").mkdir(parents=True)
+    release_labs([LAB], folder / "release")
+    wrong_clamp = "def clamp(value, low, high):\n    return value\n"
+    notebooks = {
+        "complete.ipynb": lab_notebook(),
+        "untouched.ipynb": nbformat.read(folder / "release" / LAB.name, as_version=4),
+        "wrong_answer.ipynb": with_exercise(lab_notebook(), "99.task2", wrong_clamp),
+        "endless_loop.ipynb": with_exercise(lab_notebook(), "99.task2", "while True:\n    pass\n"),
+        "edited_check.ipynb": with_exercise(lab_notebook(), "99.task1", "mean = 0.0\n"),
+        "deleted_checks.ipynb": without_checks(lab_notebook()),
+        "reordered.ipynb": reordered(lab_notebook()),
+        "missing_exercise.ipynb": lab_notebook(),
+        "other_lab.ipynb": other_lab(),
+        "stripped.ipynb": stripped(lab_notebook()),
+        "crash.ipynb": with_exercise(lab_notebook(), "99.task2", "import os\nos._exit(1)\n"),
+        "section-b/complete.ipynb": with_exercise(lab_notebook(), "99.task2", wrong_clamp),
+    }
+    edited = notebooks["edited_check.ipynb"]
+    edited.cells[find_cell(edited, check="99.task1")].source = "pass\n"
+    missing = notebooks["missing_exercise.ipynb"]
+    del missing.cells[find_cell(missing, exercise="99.task3")]
+    for name, notebook in notebooks.items():
+        nbformat.write(notebook, out / name)
+    (out / "essay.pdf").write_bytes(b"%PDF-1.4\n%\xe2\xe3\xcf\xd3\n1 0 obj << /Type /Catalog >> endobj\n")
+    (out / "broken.ipynb").write_text(LAB.read_text(encoding="utf-8")[:300], encoding="utf-8")
+    # Labels are file names, except where two submissions share one: then the path as given.
+    return [row[0] if row[0].startswith("submissions/") else f"submissions/{row[0]}" for row in EXPECTED_ROWS]
+
+
+@pytest.fixture(scope="module")
+def graded_class(tmp_path_factory) -> SimpleNamespace:
+    """All planted submissions graded by one ``course-lab grade --jobs 2`` run."""
+    root = tmp_path_factory.mktemp("class")
+    given = plant_submissions(root)
+    before = fingerprint(root / "submissions")
+    lab_before = fingerprint(LAB.parent)
+    start = time.monotonic()
+    process = course_lab("grade", LAB, *given, "--out", "gradebook/grades.csv",
+                         "--timeout", CELL_TIMEOUT, "--jobs", 2, cwd=root)
+    elapsed = time.monotonic() - start
+    with open(root / "gradebook" / "grades.csv", newline="", encoding="utf-8") as file:
+        rows = list(csv.reader(file))
+    return SimpleNamespace(root=root, given=given, process=process, elapsed=elapsed, header=rows[0], rows=rows[1:],
+                           before=before, after=fingerprint(root / "submissions"), lab_before=lab_before,
+                           feedback=root / "gradebook" / "grades-feedback")
+
+
+# -- the graded class ------------------------------------------------------------------------------
+
+def test_gradebook_has_one_column_per_check_in_source_order(graded_class):
+    assert graded_class.header == ["submission", *IDS, "total", "max", "status"]
+
+
+def test_gradebook_lists_every_submission_in_the_order_given(graded_class):
+    assert graded_class.process.returncode == 1, graded_class.process.stderr
+    assert graded_class.rows == EXPECTED_ROWS
+
+
+def test_grading_never_changes_a_submission(graded_class):
+    assert graded_class.after == graded_class.before  # same files, bytes and modification times
+    assert fingerprint(LAB.parent) == graded_class.lab_before
+
+
+def test_progress_is_one_line_per_submission_with_a_counter(graded_class):
+    lines = [line for line in graded_class.process.stderr.splitlines() if line.startswith("[")]
+    total = len(EXPECTED_ROWS)
+    assert sorted(int(line[1:line.index("/")]) for line in lines) == list(range(1, total + 1))
+    assert {line.split(f"/{total}] ", 1)[1] for line in lines} >= {
+        "submissions/complete.ipynb 6.5/6.5 ok", "wrong_answer.ipynb 3.5/6.5 ok"}
+    assert any(line.split("] ", 1)[1].startswith("essay.pdf -/6.5 not a notebook (") for line in lines)
+
+
+def test_an_endless_loop_costs_one_exercise_and_bounded_time(graded_class):
+    assert graded_class.elapsed < 75
+    feedback = (graded_class.feedback / "endless_loop.md").read_text(encoding="utf-8")
+    assert f"exercise 99.task2): did not finish within {CELL_TIMEOUT} s" in feedback
+
+
+@pytest.mark.parametrize("name, expected", [
+    ("submissions__complete.md", ["Score: 6.5 / 6.5", "✅ Task 1 (mean): the mean is 5"]),
+    ("untouched.md", ["Score: 0 / 6.5", "NotImplementedError: 99.task1: replace this line with your solution",
+                      "⏳ Task 2 (clamp): not answered yet"]),
+    ("wrong_answer.md", ["| 99.task2 | 0 / 3 | ❌ Task 2 (clamp)",
+                         "clamp(-1, 0, 1) returned -1.0 instead of 0: combine min and max."]),
+    ("edited_check.md", ["mean = 0.0 is not the mean of the samples",
+                         "check 99.task1: your check cell was changed; the original check was used."]),
+    ("deleted_checks.md", ["Score: 6.5 / 6.5", "check 99.task3: your notebook had no check cell"]),
+    ("reordered.md", ["Score: 6.5 / 6.5", "check 99.task1: your check cell was not a code cell"]),
+    ("missing_exercise.md", ["the exercise cell 99.task3 is missing from your notebook"]),
+    ("essay.pdf.md", ["Not graded: not a notebook."]),
+    ("broken.md", ["Not graded: invalid JSON.", "not valid JSON"]),
+    ("other_lab.md", ["Not graded: wrong lab.", "none of the exercise or check ids"]),
+    ("stripped.md", ["Not graded: ids missing."]),
+    ("crash.md", ["status: kernel died", "your cell 7 (exercise 99.task2) stopped the kernel"]),
+    ("submissions__section-b__complete.md", ["Score: 3.5 / 6.5"]),
+    ("absent.md", ["Not graded: not found."]),
+])
+def test_feedback_per_submission(graded_class, name, expected):
+    feedback = (graded_class.feedback / name).read_text(encoding="utf-8")
+    for text in expected:
+        assert text in feedback
+
+
+def test_one_feedback_file_per_submission(graded_class):
+    assert len(list(graded_class.feedback.glob("*.md"))) == len(EXPECTED_ROWS)
+
+
+# -- matching cells (no kernel) --------------------------------------------------------------------
+
+def roles_of(notebook) -> list[tuple]:
+    prepared = prepare_submission(load_lab(LAB), notebook)
+    return [(role.kind, role.grade_id or role.exercise) for role in prepared.roles]
+
+
+def test_deleted_checks_go_back_after_their_exercise():
+    roles = roles_of(without_checks(lab_notebook()))
+    for grade_id in IDS:
+        assert roles[roles.index(("student", grade_id)) + 1] == ("check", grade_id)
+    assert roles[0] == ("probe", None)
+
+
+def test_a_check_stays_where_the_student_moved_it():
+    notebook = lab_notebook()
+    notebook.cells.append(notebook.cells.pop(find_cell(notebook, check="99.task1")))
+    roles = roles_of(notebook)
+    assert roles.index(("check", "99.task1")) == len(roles) - 1
+
+
+def test_copies_of_a_check_run_as_student_code_and_earn_nothing():
+    notebook = lab_notebook()
+    notebook.cells.insert(3, copy.deepcopy(notebook.cells[find_cell(notebook, check="99.task1")]))
+    roles = roles_of(notebook)
+    assert roles.count(("check", "99.task1")) == 1
+    assert roles[roles.index(("check", "99.task1")) + 1] == ("student", "99.task1")
+
+
+def test_a_deleted_check_without_exercise_goes_back_after_the_cell_before_it(tmp_path):
+    source = lab_notebook()
+    source.cells.insert(2, nbformat.v4.new_code_cell("assert samples.size == 8", metadata={
+        "tags": ["check"], "grade": {"id": "99.size", "points": 1}}))
+    nbformat.write(source, tmp_path / "lab.ipynb")
+    lab = load_lab(tmp_path / "lab.ipynb")
+    kept_setup = without_checks(lab_notebook())
+    roles = [(role.kind, role.grade_id or role.first_line) for role in prepare_submission(lab, kept_setup).roles]
+    assert roles[1:3] == [("student", "import numpy as np"), ("check", "99.size")]
+    nothing_before = without_checks(lab_notebook())
+    del nothing_before.cells[:2]
+    roles = [(role.kind, role.grade_id) for role in prepare_submission(lab, nothing_before).roles]
+    assert roles[-1] == ("check", "99.size")
+
+
+def test_labels_and_feedback_names_are_unambiguous():
+    given = ["a/alice.ipynb", "b/alice.ipynb", "bob.ipynb", "bob.ipynb", "notes.txt"]
+    labels = submission_labels(given)
+    assert labels == ["a/alice.ipynb", "b/alice.ipynb", "bob.ipynb", "bob.ipynb (2)", "notes.txt"]
+    assert feedback_names(labels) == ["a__alice.md", "b__alice.md", "bob.md", "bob.ipynb (2).md", "notes.txt.md"]
+
+
+def test_a_notebook_of_another_lab_is_refused():
+    from course_lib.grading.notebooks import UnreadableSubmission
+    with pytest.raises(UnreadableSubmission, match="none of the exercise or check ids") as refusal:
+        check_same_lab(load_lab(LAB), other_lab())
+    assert refusal.value.status == "wrong lab"
+
+
+# -- release ---------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def released(tmp_path_factory) -> Path:
+    """The fixture lab released by ``course-lab release``."""
+    out = tmp_path_factory.mktemp("release") / "student"
+    assert main(["release", str(LAB), "--out", str(out)]) == 0
+    return out / LAB.name
+
+
+class TestRelease:
+    def test_no_solution_text_is_left(self, released):
+        lines = solution_lines(LAB)
+        assert len(lines) == 3
+        text = released.read_text(encoding="utf-8")
+        assert not [line for line in lines if line in text]
+        assert "BEGIN SOLUTION" not in text and "END SOLUTION" not in text
+
+    def test_placeholders_keep_the_indentation_and_name_the_exercise(self, released):
+        cells = {cell.metadata.get("exercise"): cell.source for cell in nbformat.read(released, 4).cells}
+        assert cells["99.task1"] == 'raise NotImplementedError("99.task1: replace this line with your solution")'
+        assert '\n    raise NotImplementedError("99.task2: replace this line with your solution")' in cells["99.task2"]
+        assert 'in samples:\n    raise NotImplementedError("99.task3:' in cells["99.task3"]
+        for exercise in IDS:
+            compile(cells[exercise], exercise, "exec")
+
+    def test_only_exercise_and_check_outputs_are_cleared(self, released):
+        source, student = nbformat.read(LAB, 4), nbformat.read(released, 4)
+        assert student.metadata == source.metadata
+        assert len(student.cells) == len(source.cells)
+        for original, cell in zip(source.cells, student.cells):
+            if "exercise" in original.metadata or "grade" in original.metadata:
+                assert (cell.outputs, cell.execution_count, cell.metadata) == ([], None, original.metadata)
+            else:
+                assert cell == original
+
+    def test_the_released_notebook_raises_not_implemented_naming_the_exercise(self, released):
+        notebook = nbformat.read(released, 4)
+        nbclient.NotebookClient(notebook, timeout=60, allow_errors=True,
+                                resources={"metadata": {"path": str(released.parent)}}).execute()
+        errors = {cell.metadata.get("exercise"): output for cell in notebook.cells
+                  for output in cell.get("outputs", []) if output.output_type == "error"}
+        assert errors["99.task1"].ename == "NotImplementedError"
+        assert errors["99.task1"].evalue == "99.task1: replace this line with your solution"
+        assert errors["99.task3"].evalue.startswith("99.task3:")
+
+    @pytest.mark.parametrize("source, message", [
+        ("# BEGIN SOLUTION\nx = 1\n", "never closed"),
+        ("x = 1\n# END SOLUTION\n", "without a '# BEGIN SOLUTION'"),
+        ("# BEGIN SOLUTION\n# BEGIN SOLUTION\n# END SOLUTION\n", "cannot nest"),
+        ("#BEGIN SOLUTION\nx = 1\n# END SOLUTION\n", "looks like a solution marker"),
+    ])
+    def test_bad_markers_are_refused(self, source, message):
+        with pytest.raises(SolutionMarkerError, match=message):
+            find_solution_regions(source)
+
+    def test_strip_keeps_code_around_regions(self):
+        released, removed = strip_solutions("a = 1\n  # BEGIN SOLUTION\n  b = 2\n  # END SOLUTION\nc = 3\n", "x.t")
+        assert released == 'a = 1\n  raise NotImplementedError("x.t: replace this line with your solution")\nc = 3\n'
+        assert removed == ["  b = 2"]
+
+    def test_unbalanced_markers_exit_2_and_write_nothing(self, tmp_path, cli):
+        notebook = lab_notebook()
+        cell = notebook.cells[find_cell(notebook, exercise="99.task2")]
+        cell.source = cell.source.replace("# END SOLUTION", "")
+        nbformat.write(notebook, tmp_path / "lab.ipynb")
+        code, _, errors = cli("release", LAB, "lab.ipynb", "--out", "out", cwd=tmp_path)
+        assert code == 2
+        assert "exercise 99.task2" in errors and "never closed" in errors
+        assert not (tmp_path / "out").exists()
+
+    def test_releasing_into_the_lab_folder_is_refused(self, tmp_path, cli):
+        lab = tmp_path / LAB.name
+        lab.write_bytes(LAB.read_bytes())
+        before = fingerprint(tmp_path)
+        code, _, errors = cli("release", lab, "--out", ".", cwd=tmp_path)
+        assert code == 2
+        assert "would overwrite the instructor's notebook" in errors
+        assert fingerprint(tmp_path) == before
+
+
+# -- exit codes, limits and environment ----------------------------------------------------------
+
+class TestGradeRuns:
+    def test_exit_0_when_every_submission_is_graded(self, tmp_path, cli):
+        nbformat.write(with_exercise(lab_notebook(), "99.task1", "mean = 1.0\n"), tmp_path / "low.ipynb")
+        code, _, errors = cli("grade", LAB, "low.ipynb", "--out", "grades.csv", "--timeout", CELL_TIMEOUT,
+                              cwd=tmp_path)
+        assert code == 0, errors
+        rows = list(csv.reader((tmp_path / "grades.csv").open(encoding="utf-8")))
+        assert rows[1] == ["low.ipynb", "0", "3", "1.5", "4.5", "6.5", "ok"]
+        assert "[1/1] low.ipynb 4.5/6.5 ok" in errors
+
+    @pytest.mark.parametrize("arguments, message", [
+        (["missing.ipynb", "x.ipynb", "--out", "g.csv"], "lab notebook not found"),
+        (["nochecks.ipynb", "x.ipynb", "--out", "g.csv"], "has no check cells"),
+        ([LAB, "x.ipynb", "--out", "x.ipynb"], "would be overwritten"),
+        ([LAB, "x.ipynb", "--out", "g.csv", "--jobs", "0"], "must be at least 1"),
+        ([LAB, "x.ipynb", "--out", "g.csv", "--timeout", "-1"], "more than 0 seconds"),
+        ([LAB, "--out", "g.csv"], "the following arguments are required"),
+    ])
+    def test_exit_2_on_bad_arguments(self, tmp_path, cli, arguments, message):
+        nbformat.write(other_lab(), tmp_path / "x.ipynb")
+        nbformat.write(without_checks(lab_notebook()), tmp_path / "nochecks.ipynb")
+        before = fingerprint(tmp_path)
+        code, _, errors = cli("grade", *arguments, cwd=tmp_path)
+        assert code == 2
+        assert message in errors
+        assert fingerprint(tmp_path) == before
+
+    def test_the_whole_notebook_is_bounded_and_everything_it_started_is_killed(self, tmp_path):
+        pids = tmp_path / "pids.txt"
+        runaway = (f"import os, subprocess, pathlib\n"
+                   f"child = subprocess.Popen(['sleep', '300'], start_new_session=True)\n"
+                   f"pathlib.Path({str(pids)!r}).write_text(f'{{os.getpid()}} {{child.pid}}')\n"
+                   f"while True:\n    pass\n")
+        nbformat.write(with_exercise(lab_notebook(), "99.task2", runaway), tmp_path / "runaway.ipynb")
+        start = time.monotonic()
+        grade = grade_submission(load_lab(LAB), tmp_path / "runaway.ipynb",
+                                 RunOptions(cell_timeout=60, total_timeout=6))
+        assert time.monotonic() - start < 15
+        assert (grade.status, grade.total) == ("timed out", 2.0)
+        for pid in map(int, pids.read_text().split()):
+            assert not process_alive(pid), f"process {pid} of the submission survived"
+
+    def test_a_kernel_without_the_course_packages_is_reported_not_zeroed(self, tmp_path, monkeypatch):
+        broken = tmp_path / "broken-site" / "numpy"
+        broken.mkdir(parents=True)
+        (broken / "__init__.py").write_text("raise ImportError('numpy is broken in this environment')\n")
+        monkeypatch.setenv("PYTHONPATH", str(broken.parent))
+        grade = grade_submission(load_lab(LAB), LAB, RunOptions(cell_timeout=CELL_TIMEOUT))
+        assert grade.status == "environment broken"
+        assert "numpy is broken in this environment" in grade.detail
+        assert grade.checks is None
+
+
+def process_alive(pid: int, wait: float = 3.0) -> bool:
+    """Whether ``pid`` still runs (a zombie awaiting its parent does not count) after up to ``wait`` s."""
+    deadline = time.monotonic() + wait
+    while time.monotonic() < deadline:
+        try:
+            state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+        except OSError:
+            return False
+        if state == "Z":
+            return False
+        time.sleep(0.1)
+    return True
+
+
+# -- the real lab ----------------------------------------------------------------------------------
+
+@pytest.mark.skipif(not REAL_LAB.exists(), reason=f"{REAL_LAB.relative_to(REPO)} does not exist yet")
+class TestRealLab:
+    def test_the_instructors_notebook_scores_full_marks_and_its_release_zero(self, tmp_path):
+        released = release_labs([REAL_LAB], tmp_path / "release")[0]
+        assert released.removed_lines
+        lab = load_lab(REAL_LAB)
+        process = course_lab("grade", REAL_LAB, REAL_LAB, tmp_path / "release" / REAL_LAB.name,
+                             "--out", "grades.csv", "--jobs", 2, cwd=tmp_path, timeout=600)
+        rows = list(csv.reader((tmp_path / "grades.csv").open(encoding="utf-8")))
+        full = f"{lab.max_points:g}"
+        assert process.returncode == 0, process.stderr
+        assert rows[0] == ["submission", *lab.grade_ids, "total", "max", "status"]
+        assert rows[1][-3:] == [full, full, "ok"]
+        assert rows[2][-3:] == ["0", full, "ok"]
+        assert os.path.getsize(tmp_path / "release" / REAL_LAB.name) > 0
