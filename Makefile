@@ -10,13 +10,14 @@ LABS   := $(sort $(wildcard labs/[0-9]*.py labs/case-study/*.py))
 # "python3" kernel is always this environment's Python.
 export JUPYTER_PREFER_ENV_PATH := 1
 
-.PHONY: help env lab test unit notebooks sync execute check-pairs clean
+.PHONY: help env lab test unit sync execute bench check-pairs clean
 
 help:
 	@echo "make lab        set up .venv (first time, or when environment.txt changed) and start JupyterLab"
 	@echo "make test       set up .venv and run the whole test suite (library, notebooks, pairing)"
 	@echo "make sync       after editing a lab's .py source: update its .ipynb (outputs kept)"
 	@echo "make execute    re-run every lab so the stored outputs are current"
+	@echo "make bench      time every explorer's slider updates and every lab's execution"
 	@echo "make clean      remove .venv and caches"
 
 env: $(STAMP)
@@ -41,6 +42,9 @@ sync: $(STAMP)
 
 execute: $(STAMP)
 	$(BIN)/python tools/execute_labs.py $(LABS)
+
+bench: $(STAMP)
+	$(BIN)/python tools/bench.py $(LABS)
 
 check-pairs: $(STAMP)
 	$(BIN)/python -m pytest tests/test_notebooks.py -k pair

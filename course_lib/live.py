@@ -32,9 +32,9 @@ class LiveFigure:
     Parameters
     ----------
     figure : matplotlib.figure.Figure
-        The figure, with all artists created. It is given an Agg canvas; its
-        layout engine (if any) runs on each background draw, so tick labels that
-        grow wider still fit.
+        The figure, with all artists created. It is given an Agg canvas, and its
+        layout engine (if any) is switched off after the first draw, so the axes
+        keep their place.
     moving : sequence of matplotlib artists
         The artists whose data change from frame to frame, drawn in this order on
         top of the background (put a banner last); everything else is background.
@@ -74,6 +74,11 @@ class LiveFigure:
         for artist in self.moving:
             artist.set_visible(False)
         self.canvas.draw()
+        if self.figure.get_layout_engine() is not None:
+            # Keep the layout of the first draw: laying out costs as much as drawing, and the
+            # axes must not jump while a slider moves. (Short tick labels, such as a ×10^n offset
+            # instead of long numbers, keep later labels inside the margins it left.)
+            self.figure.set_layout_engine("none")
         self._background = self.canvas.copy_from_bbox(self.figure.bbox)
         for artist, was_visible in zip(self.moving, visible):
             artist.set_visible(was_visible)
@@ -104,7 +109,7 @@ class LiveFigure:
 
 
 def steady_limits(current: tuple[float, float] | None, values, include=(), pad: float = 0.08,
-                  fill: float = 0.35, grow: float = 0.3) -> tuple[float, float]:
+                  fill: float = 0.3, grow: float = 0.5) -> tuple[float, float]:
     """Axis limits that follow the data but stay put while they still fit it well.
 
     Keeps ``current`` when every finite value (and every value of ``include``)

@@ -270,8 +270,11 @@ class LoopExplorer:
     # -- figure --------------------------------------------------------------------------
 
     def _build_figure(self) -> None:
-        self.figure = Figure(figsize=(8.2, 4.8), layout="constrained")
-        grid = self.figure.add_gridspec(2, 2, height_ratios=(1.4, 1.0))
+        self.figure = Figure(figsize=(8.2, 4.8))
+        # Fixed margins instead of a layout engine: the axes never move while the sliders do,
+        # and there is room for tick labels of five characters (longer ones get a ×10^n offset).
+        grid = self.figure.add_gridspec(2, 2, height_ratios=(1.4, 1.0), left=0.1, right=0.965,
+                                        bottom=0.1, top=0.93, wspace=0.3, hspace=0.26)
         self.ax_y = self.figure.add_subplot(grid[0, 0])
         self.ax_u = self.figure.add_subplot(grid[1, 0], sharex=self.ax_y)
         self.ax_mag = self.figure.add_subplot(grid[0, 1])
@@ -344,7 +347,7 @@ class LoopExplorer:
             inside = np.isfinite(y) & (y >= y_limits[0]) & (y <= y_limits[1])
             first_out = int(np.argmin(inside)) if not inside.all() else y.size
             u_limits = live.steady_limits(self._shown_limits(self.ax_u), u[:max(first_out, 2)], include=(0.0,), pad=0.3)
-            text = readout.message or "UNSTABLE closed loop — response clipped"
+            text = readout.message or "UNSTABLE — response clipped"
             self.banner.set_text(text if len(text) < 60 else text[:57] + "…")
             self.banner.set_visible(True)
         self.line_y.set_ydata(np.clip(y, *y_limits))

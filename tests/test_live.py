@@ -66,8 +66,8 @@ def test_watched_text_changes_redraw_the_background():
 @pytest.mark.parametrize("current, values, expected", [
     (None, [0.0, 10.0], (-0.8, 10.8)),                 # first limits: data with 8 % margins
     ((-1.0, 11.0), [0.0, 9.0], (-1.0, 11.0)),          # still fits well: unchanged
-    ((-1.0, 11.0), [0.0, 20.0], (-6.0, 26.0)),         # too small: grown with room to move
-    ((-100.0, 100.0), [0.0, 1.0], (-0.3, 1.3)),        # data shrank below 35 %: follow it
+    ((-1.0, 11.0), [0.0, 20.0], (-10.0, 30.0)),        # too small: grown with room to move
+    ((-100.0, 100.0), [0.0, 1.0], (-0.5, 1.5)),        # data shrank below 30 %: follow it
 ])
 def test_steady_limits(current, values, expected):
     assert live.steady_limits(current, values) == pytest.approx(expected)
