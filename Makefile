@@ -28,8 +28,11 @@ $(STAMP): environment.txt pyproject.toml
 	$(BIN)/python -m pip install -r environment.txt
 	@touch $@
 
+# Jupyter refuses to run as root unless told; a root shell (a container, a lab machine) is told.
+ROOT_FLAG := $(if $(filter 0,$(shell id -u 2>/dev/null)),--allow-root)
+
 lab: $(STAMP)
-	$(BIN)/jupyter lab --notebook-dir=labs
+	$(BIN)/jupyter lab --notebook-dir=labs $(ROOT_FLAG)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest
