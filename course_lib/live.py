@@ -46,8 +46,9 @@ class LiveFigure:
     ----------
     widget : ipywidgets.Image
         The view to put into a layout.
-    full_draws : int
-        How many times the background had to be drawn (for the benchmark).
+    full_draws, axes_draws : int
+        How many times the whole background, or the part of one axes, had to be
+        redrawn (for the tests and the benchmark).
     """
 
     def __init__(self, figure: Figure, moving, watched=()):
@@ -57,41 +58,73 @@ class LiveFigure:
         self.moving = list(moving)
         self.widget = ipw.Image(format="png", layout=ipw.Layout(max_width="100%", height="auto"))
         self.full_draws = 0
+        self.axes_draws = 0
         self._background = None
-        self._background_key = None
+        self._background_state = {}
+        self._cells = None
 
-    def _key(self) -> tuple:
-        """Everything that, when it changes, makes the cached background stale."""
-        state = []
-        for ax in self.figure.axes:
-            state += [*ax.get_xlim(), *ax.get_ylim()]
+    def _axes_state(self) -> dict:
+        """Per axes, what makes its part of the background stale: limits and watched texts."""
+        state = {ax: [*ax.get_xlim(), *ax.get_ylim()] for ax in self.figure.axes}
+        state[None] = []                       # texts that belong to no axes
         for text in self.watched:
-            state += [text.get_visible(), text.get_text()]
-        return tuple(state)
+            state.setdefault(text.axes, []).extend([text.get_visible(), text.get_text()])
+        return {ax: tuple(values) for ax, values in state.items()}
 
-    def _draw_background(self) -> None:
+    def _hide_moving(self) -> list[bool]:
         visible = [artist.get_visible() for artist in self.moving]
         for artist in self.moving:
             artist.set_visible(False)
+        return visible
+
+    def _show_moving(self, visible: list[bool]) -> None:
+        for artist, was_visible in zip(self.moving, visible):
+            artist.set_visible(was_visible)
+
+    def _draw_background(self) -> None:
+        visible = self._hide_moving()
         self.canvas.draw()
         if self.figure.get_layout_engine() is not None:
             # Keep the layout of the first draw: laying out costs as much as drawing, and the
             # axes must not jump while a slider moves. (Short tick labels, such as a ×10^n offset
             # instead of long numbers, keep later labels inside the margins it left.)
             self.figure.set_layout_engine("none")
+        if self._cells is None:
+            self._cells = _axes_cells(self.figure, self.canvas.get_renderer())
         self._background = self.canvas.copy_from_bbox(self.figure.bbox)
-        for artist, was_visible in zip(self.moving, visible):
-            artist.set_visible(was_visible)
+        self._show_moving(visible)
         self.full_draws += 1
+
+    def _redraw_axes(self, changed) -> None:
+        """Redraw only the cells of the ``changed`` axes into the cached background."""
+        visible = self._hide_moving()
+        self.canvas.restore_region(self._background)
+        renderer = self.canvas.get_renderer()
+        pixels = np.asarray(self.canvas.buffer_rgba())
+        height = pixels.shape[0]
+        face = np.asarray(self.figure.get_facecolor()) * 255
+        for ax in changed:
+            x0, y0, x1, y1 = self._cells[ax]
+            pixels[height - y1:height - y0, x0:x1] = face.astype(np.uint8)
+            ax.draw(renderer)
+        self._background = self.canvas.copy_from_bbox(self.figure.bbox)
+        self._show_moving(visible)
+        self.axes_draws += len(changed)
 
     def render(self) -> None:
         """Draw the current state of the figure into the widget."""
-        key = self._key()
-        if self._background is None or key != self._background_key:
+        state = self._axes_state()
+        if self._background is None:
             self._draw_background()
-            self._background_key = self._key()
         else:
-            self.canvas.restore_region(self._background)
+            changed = [ax for ax, key in state.items() if self._background_state.get(ax) != key]
+            if not changed:
+                self.canvas.restore_region(self._background)
+            elif self._cells and None not in changed:
+                self._redraw_axes(changed)
+            else:
+                self._draw_background()
+        self._background_state = self._axes_state()
         renderer = self.canvas.get_renderer()
         for artist in self.moving:
             if artist.get_visible():
@@ -155,3 +188,47 @@ def steady_limits(current: tuple[float, float] | None, values, include=(), pad: 
     if fits and span >= fill * (current_high - current_low):
         return current
     return low - grow * span, high + grow * span
+
+
+def _axes_cells(figure: Figure, renderer) -> dict | None:
+    """Pixel rectangles ``(x0, y0, x1, y1)`` that split the figure between its axes.
+
+    Each axes owns the space from its neighbours' drawings to its own, cut
+    halfway through the free gap, so that redrawing one axes with its ticks and
+    labels never touches another. The drawings are measured once, with room
+    added for what may appear later: a ×10^n offset text above the axes, and
+    wider tick labels on the left. Returns None — redraw whole figures — when
+    the axes overlap or their drawings leave no gap.
+    """
+    width, height = figure.canvas.get_width_height()
+    room = 16.0 * figure.dpi / 100.0
+    frames, drawn = {}, {}
+    for ax in figure.axes:
+        frame = ax.get_window_extent(renderer)
+        tight = ax.get_tightbbox(renderer)
+        frames[ax] = frame
+        drawn[ax] = (min(tight.x0, frame.x0 - 4 * room), tight.y0, tight.x1, max(tight.y1, frame.y1 + room))
+    cells = {}
+    for ax, frame in frames.items():
+        x0, y0, x1, y1 = drawn[ax]
+        left, bottom, right, top = 0.0, 0.0, float(width), float(height)
+        for other, other_frame in frames.items():
+            if other is ax:
+                continue
+            ox0, oy0, ox1, oy1 = drawn[other]
+            same_row = other_frame.y0 < frame.y1 and frame.y0 < other_frame.y1
+            same_column = other_frame.x0 < frame.x1 and frame.x0 < other_frame.x1
+            if same_row and same_column:
+                return None
+            if same_row and other_frame.x1 <= frame.x0:
+                left = max(left, (ox1 + x0) / 2)
+            elif same_row and other_frame.x0 >= frame.x1:
+                right = min(right, (x1 + ox0) / 2)
+            elif same_column and other_frame.y1 <= frame.y0:
+                bottom = max(bottom, (oy1 + y0) / 2)
+            elif same_column and other_frame.y0 >= frame.y1:
+                top = min(top, (y1 + oy0) / 2)
+        if left > x0 or right < x1 or bottom > y0 or top < y1:
+            return None                              # the drawings of two axes meet
+        cells[ax] = (int(np.floor(left)), int(np.floor(bottom)), int(np.ceil(right)), int(np.ceil(top)))
+    return cells

@@ -50,7 +50,7 @@ def test_background_is_redrawn_when_limits_change():
     assert view.full_draws == 1
     ax.set_ylim(-5, 5)
     view.render()
-    assert view.full_draws == 2
+    assert view.full_draws + view.axes_draws == 2
 
 
 def test_watched_text_changes_redraw_the_background():
@@ -60,7 +60,31 @@ def test_watched_text_changes_redraw_the_background():
     view.render()
     banner.set_text("UNSTABLE")
     view.render()
-    assert view.full_draws == 2
+    assert view.full_draws + view.axes_draws == 2
+
+
+def test_only_the_axes_whose_limits_changed_are_redrawn_and_the_frame_is_right():
+    figure = Figure(figsize=(8.0, 4.8))
+    grid = figure.add_gridspec(2, 2, left=0.1, right=0.965, bottom=0.1, top=0.93, wspace=0.3, hspace=0.26)
+    axes = [figure.add_subplot(grid[i, j]) for i in range(2) for j in range(2)]
+    lines = []
+    for ax in axes:
+        ax.set_ylabel("signal in units")
+        ax.set_xlim(0, 1)
+        ax.set_ylim(-1, 1)
+        lines.append(ax.plot(np.linspace(0, 1, 80), np.zeros(80))[0])
+    view = live.LiveFigure(figure, lines)
+    view.render()
+    x = np.linspace(0, 1, 80)
+    for step, scale in enumerate([0.5, 3.0, 40.0, 2000.0]):
+        lines[1].set_ydata(scale * np.sin(6 * x))
+        axes[1].set_ylim(-1.1 * scale, 1.1 * scale)      # only the top-right axes changes
+        view.render()
+        fast = pixels(view.widget.value)
+        view.canvas.draw()
+        full = pixels(view.png())
+        assert np.any(fast != full, axis=2).mean() < 1e-3, f"frame {step} differs from a full redraw"
+    assert view.full_draws == 1 and view.axes_draws == 4
 
 
 @pytest.mark.parametrize("current, values, expected", [
