@@ -23,9 +23,12 @@ help:
 env: $(STAMP)
 
 # Rebuilt when environment.txt or the package metadata changes.
-$(STAMP): environment.txt pyproject.toml
+$(STAMP): environment.txt pyproject.toml tools/lab-overrides.json
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install -r environment.txt
+	@# No news or update pop-ups over the labs (a lecture hall does not need them).
+	@mkdir -p $(VENV)/share/jupyter/lab/settings
+	@cp tools/lab-overrides.json $(VENV)/share/jupyter/lab/settings/overrides.json
 	@touch $@
 
 # Jupyter refuses to run as root unless told; a root shell (a container, a lab machine) is told.

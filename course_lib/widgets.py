@@ -31,13 +31,19 @@ import control
 import ipywidgets as ipw
 import numpy as np
 from ipympl.backend_nbagg import Canvas, FigureManager
+from matplotlib import ticker as mpl_ticker
+from matplotlib import transforms as mpl_transforms
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from . import analysis, live, loops, plots, sim
 from ._validate import finite, one_of, positive
 
-__all__ = ["Param", "LoopReadout", "LoopExplorer", "loop_explorer"]
+__all__ = [
+    "Param", "LoopReadout", "LoopExplorer", "loop_explorer",
+    "SystemReadout", "SystemExplorer", "system_explorer",
+    "Curve", "Panel", "Frame", "CurveExplorer", "curve_explorer",
+]
 
 
 @dataclass(frozen=True)
@@ -270,7 +276,7 @@ class LoopExplorer:
     # -- figure --------------------------------------------------------------------------
 
     def _build_figure(self) -> None:
-        self.figure = Figure(figsize=(8.2, 4.8))
+        self.figure = Figure(figsize=(8.2, 4.8), layout="none")   # not the style's constrained layout
         # Fixed margins instead of a layout engine: the axes never move while the sliders do,
         # and there is room for tick labels of five characters (longer ones get a ×10^n offset).
         grid = self.figure.add_gridspec(2, 2, height_ratios=(1.4, 1.0), left=0.1, right=0.965,
@@ -488,3 +494,782 @@ def loop_explorer(plant, controller: Callable[..., control.LTI], params: Mapping
     ...     disturbance=(15000.0, 30.0), t_final=60.0)
     """
     return LoopExplorer(plant, controller, params, **options)
+
+
+
+# ======================================================================================
+# Explorers of systems and of curves (open loop): one slider panel, one live figure.
+# ======================================================================================
+
+def _readout_grid(rows, columns: int = 3) -> str:
+    """Readout rows ``(name, html value)`` as the compact grid the explorers show."""
+    cells = "".join(f"<span style='color:#555'>{name}</span><b>{value}</b>" for name, value in rows)
+    return (f"<div style='display:grid;grid-template-columns:repeat({columns}, max-content max-content);"
+            f"column-gap:10px;row-gap:2px;font-size:13px;line-height:1.35'>{cells}</div>")
+
+
+def _banner(ax):
+    """A red banner in the middle of ``ax``, hidden until a frame needs it."""
+    return ax.text(0.5, 0.5, "", transform=ax.transAxes, ha="center", va="center",
+                   fontsize=11, fontweight="bold", color="white", visible=False, zorder=10,
+                   bbox=dict(boxstyle="round", facecolor="#c62828", edgecolor="none", alpha=0.92))
+
+
+def _fixed_ylabel(ax, inches: float = 0.52) -> None:
+    """Put the y-label of ``ax`` a fixed distance left of the axes, whatever its tick labels."""
+    offset = mpl_transforms.ScaledTranslation(-inches, 0.0, ax.figure.dpi_scale_trans)
+    ax.yaxis.set_label_coords(0.0, 0.5, transform=ax.transAxes + offset)
+
+
+def _steady_axes(*axes) -> None:
+    """Tick labels and axis labels that keep their place while the limits change.
+
+    The live figure keeps the layout of its first draw, so the y-labels sit at
+    a fixed distance from the axes (wider tick labels, such as a minus sign,
+    do not push them out of the figure), tick labels use a ×10^n offset
+    instead of long numbers, and there are at most six ticks per axis.
+    """
+    for ax in axes:
+        _fixed_ylabel(ax)
+        if ax.get_yscale() == "linear":
+            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
+            ax.yaxis.set_major_locator(mpl_ticker.MaxNLocator(6))
+        if ax.get_xscale() == "linear":
+            ax.ticklabel_format(axis="x", style="sci", scilimits=(-3, 4), useMathText=True)
+            ax.xaxis.set_major_locator(mpl_ticker.MaxNLocator(6))
+
+
+def _short(text: str, length: int = 60) -> str:
+    return text if len(text) < length else text[:length - 3] + "…"
+
+
+class _SliderExplorer:
+    """Sliders, a readout panel and a live figure; subclasses compute and draw a frame."""
+
+    def _init_controls(self, params: Mapping, title: str) -> None:
+        if not params:
+            raise ValueError("params must name at least one parameter with its slider range.")
+        self.params = {name: Param.coerce(spec) for name, spec in params.items()}
+        self.title = title
+        self.readout = None
+        self.sliders = {name: p.slider(name) for name, p in self.params.items()}
+        self._readout_html = ipw.HTML()
+
+    def _init_layout(self) -> None:
+        for slider in self.sliders.values():
+            slider.observe(self._on_change, names="value")
+        header = [ipw.HTML(f"<b>{html.escape(self.title)}</b>")] if self.title else []
+        controls = ipw.VBox(list(self.sliders.values()), layout=ipw.Layout(margin="0 24px 0 0"))
+        top = ipw.HBox([controls, self._readout_html], layout=ipw.Layout(flex_flow="row wrap"))
+        self.widget = ipw.VBox(header + [top, self._live.widget])
+
+    @property
+    def values(self) -> dict:
+        """Current slider values by parameter name."""
+        return {name: float(slider.value) for name, slider in self.sliders.items()}
+
+    def _on_change(self, _change) -> None:
+        self.update()
+
+    def update(self) -> None:  # pragma: no cover - defined by subclasses
+        raise NotImplementedError
+
+    def set(self, **values) -> None:
+        """Move sliders to ``values`` (by parameter name), as a student would."""
+        for name, value in values.items():
+            if name not in self.sliders:
+                raise ValueError(f"No slider named {name!r}; the sliders are {list(self.sliders)}.")
+            self.sliders[name].value = value
+
+    def _shown_limits(self, ax, axis: str = "y"):
+        """The limits on screen, or None before the first frame (matplotlib's defaults)."""
+        if self.readout is None:
+            return None
+        return ax.get_ylim() if axis == "y" else ax.get_xlim()
+
+    def _ipython_display_(self):
+        from IPython.display import display
+        display(self.widget)
+
+
+@dataclass
+class SystemReadout:
+    """The numbers a :class:`SystemExplorer` shows for the current parameter values.
+
+    ``stability`` is ``"stable"`` (all poles in the open left half plane),
+    ``"marginally stable"`` (none to the right, some on the imaginary axis) or
+    ``"unstable"``; ``dc_gain`` is the static gain (``nan`` unless stable);
+    ``extra`` holds the lab's own readouts.
+    """
+
+    values: dict
+    stability: str = ""
+    poles: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=complex))
+    zeros: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=complex))
+    dc_gain: float = float("nan")
+    metrics: analysis.StepMetrics | None = None
+    extra: dict = field(default_factory=dict)
+    message: str = ""
+
+    @property
+    def stable(self) -> bool:
+        """Whether the system is asymptotically stable."""
+        return self.stability == "stable"
+
+
+def _stability(poles) -> str:
+    poles = np.asarray(poles)
+    if poles.size and np.any(poles.real > analysis.STABILITY_TOL):
+        return "unstable"
+    return "stable" if analysis.is_stable(poles) else "marginally stable"
+
+
+def _nice_ceiling(value: float) -> float:
+    """The smallest of 1, 2, 5, 10, 20, ... times a power of ten that is >= ``value``."""
+    exponent = math.floor(math.log10(value))
+    for mantissa in (1.0, 2.0, 5.0, 10.0):
+        candidate = mantissa * 10.0**exponent
+        if candidate >= value * (1 - 1e-12):
+            return candidate
+    return 10.0 ** (exponent + 1)
+
+
+def _bode_lines(response: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Magnitude in dB (clipped to +-200) and unwrapped phase in degrees, starting in (-180, 180]."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        magnitude_db = 20.0 * np.log10(np.abs(response))
+        phase_deg = np.degrees(np.unwrap(np.angle(response)))
+    finite = np.isfinite(phase_deg)
+    if finite.any():
+        first = phase_deg[np.argmax(finite)]
+        phase_deg -= 360.0 * np.round((first - 1e-6) / 360.0)
+    return np.clip(magnitude_db, -200.0, 200.0), phase_deg
+
+
+def _safe_frequency_response(A, B, C, D, omega) -> np.ndarray:
+    """:func:`analysis.frequency_response`, with ``nan`` where ``j w`` hits a pole exactly."""
+    try:
+        return analysis.frequency_response(A, B, C, D, omega)
+    except np.linalg.LinAlgError:
+        values = np.full(omega.shape, np.nan, dtype=complex)
+        for k, w in enumerate(omega):
+            try:
+                values[k] = analysis.frequency_response(A, B, C, D, [w])[0]
+            except np.linalg.LinAlgError:
+                pass
+        return values
+
+
+class SystemExplorer(_SliderExplorer):
+    """Live explorer of an LTI system given as a function of parameters; see :func:`system_explorer`.
+
+    Attributes
+    ----------
+    sliders : dict of str to ipywidgets slider
+        One slider per parameter, by name.
+    figure : matplotlib.figure.Figure
+        Step response (upper left), poles and zeros (lower left), Bode plot (right).
+    readout : SystemReadout
+        The numbers for the current slider positions.
+    t : numpy.ndarray
+        The time grid of the step response (s); it follows the system's time
+        scale when ``t_final`` was not given.
+    widget : ipywidgets.VBox
+        The whole explorer; displaying the explorer displays it.
+    """
+
+    def __init__(self, system_of_params: Callable[..., control.LTI], params: Mapping, *,
+                 input=0, output=0, step: float = 1.0, t_final: float | None = None,
+                 n_points: int = 801, omega=None, output_label: str = "output y",
+                 output_unit: str = "", title: str = "",
+                 readouts: Callable[..., Mapping] | None = None, compare: control.LTI | None = None,
+                 compare_label: str = "comparison"):
+        if not callable(system_of_params):
+            raise ValueError("system_of_params must be a function of the parameters that returns a system, "
+                             "e.g. lambda zeta, wn: control.tf([wn**2], [1, 2*zeta*wn, wn**2]).")
+        if readouts is not None and not callable(readouts):
+            raise ValueError("readouts must be a function (system, values) -> {name: value}, or None.")
+        self._init_controls(params, title)
+        self.system_of_params = system_of_params
+        self._signals = (input, output)
+        self.step = finite("step", step)
+        if self.step == 0.0:
+            raise ValueError("step (the height of the input step) must not be 0.")
+        self._labels = (output_label, output_unit)
+        self._extra = readouts
+        self._n_points = int(n_points)
+        self._static_scale = 1.0
+        self._fixed_t_final = None if t_final is None else positive("t_final", t_final, "in s")
+
+        first = self._channel(self.system_of_params(**{n: p.value for n, p in self.params.items()}))
+        if self._fixed_t_final is not None:
+            horizon = self._fixed_t_final
+        else:
+            horizon = self._horizon(np.linalg.eigvals(first.A) if first.nstates else np.zeros(0)) or 1.0
+        self.t = sim.time_grid(horizon, self._n_points)
+        self.omega = self._default_omega(first) if omega is None else \
+            np.logspace(np.log10(omega[0]), np.log10(omega[1]), 400)
+        self.compare = None if compare is None else self._channel(compare)
+        self._compare_label = compare_label
+        self._build_figure()
+        self._init_layout()
+        self.update()
+
+    # -- computation ---------------------------------------------------------------------
+
+    def _channel(self, system) -> control.StateSpace:
+        """The SISO channel from the chosen input to the chosen output, as a state-space model."""
+        if not isinstance(system, control.LTI):
+            raise ValueError(f"system_of_params must return a python-control system, got "
+                             f"{type(system).__name__}.")
+        if isinstance(system, control.TransferFunction) and system.ninputs == system.noutputs == 1:
+            zeros = system.zeros()
+            state_space = control.ss(system)
+        else:
+            state_space = system if isinstance(system, control.StateSpace) else control.ss(system)
+            iu = loops._index(state_space, "input", self._signals[0])
+            iy = loops._index(state_space, "output", self._signals[1])
+            state_space = control.ss(state_space.A, state_space.B[:, iu:iu + 1],
+                                     state_space.C[iy:iy + 1, :], state_space.D[iy:iy + 1, iu:iu + 1])
+            zeros = None
+        state_space.course_zeros = zeros
+        return state_space
+
+    def _horizon(self, poles) -> float | None:
+        """A time span that shows the step response settle (rounded to 1-2-5), or None."""
+        poles = np.asarray(poles)
+        if poles.size == 0 or _stability(poles) != "stable":
+            return None
+        span = 8.0 / float(np.min(-poles.real))
+        oscillating = np.abs(poles.imag) > 1e-9
+        if oscillating.any():
+            # Not more than 25 periods of the fastest oscillation: keep it visible on the grid.
+            span = min(span, 25.0 * 2.0 * np.pi / float(np.max(np.abs(poles.imag))))
+        return _nice_ceiling(span)
+
+    @staticmethod
+    def _default_omega(system: control.StateSpace) -> np.ndarray:
+        magnitudes = np.abs(np.linalg.eigvals(system.A)) if system.nstates else np.zeros(0)
+        magnitudes = magnitudes[magnitudes > 1e-9]
+        if magnitudes.size == 0:
+            return np.logspace(-2, 2, 400)
+        return np.logspace(np.floor(np.log10(magnitudes.min())) - 2, np.ceil(np.log10(magnitudes.max())) + 2, 400)
+
+    def _retime(self, poles) -> None:
+        """Change the time grid when the system became much faster or slower."""
+        if self._fixed_t_final is not None:
+            return
+        needed = self._horizon(poles)
+        current = self.t[-1]
+        if needed is not None and not (current / 3.0 <= needed <= current):
+            self.t = sim.time_grid(needed, self._n_points)
+
+    def evaluate(self, values: Mapping) -> tuple[SystemReadout, np.ndarray, np.ndarray]:
+        """Readout, step response over :attr:`t` and frequency response over :attr:`omega`.
+
+        Retimes :attr:`t` first when the time scale of the system changed a lot.
+        """
+        readout = SystemReadout(values=dict(values))
+        try:
+            system = self._channel(self.system_of_params(**values))
+        except (ValueError, np.linalg.LinAlgError) as error:
+            readout.message = str(error)
+            return readout, np.full(self.t.shape, np.nan), np.full(self.omega.shape, np.nan, dtype=complex)
+        A, B, C, D = system.A, system.B, system.C, system.D
+        readout.poles = np.linalg.eigvals(A) if system.nstates else np.zeros(0, dtype=complex)
+        zeros = system.course_zeros
+        readout.zeros = np.asarray(system.zeros() if zeros is None else zeros, dtype=complex)
+        readout.stability = _stability(readout.poles)
+        self._retime(readout.poles)
+        y = sim.simulate(A, B, C, D, self.t, np.full(self.t.size, self.step))[0]
+        response = _safe_frequency_response(A, B, C, D, self.omega)
+        if readout.stable:
+            gain = float((D - C @ np.linalg.solve(A, B))[0, 0]) if system.nstates else float(D[0, 0])
+            readout.dc_gain = gain
+            readout.metrics = analysis.step_metrics(self.t, y, final_value=gain * self.step)
+            if abs(gain) > 1e-12:
+                self._static_scale = abs(gain)
+        if self._extra is not None:
+            try:
+                readout.extra = dict(self._extra(system, dict(values)))
+            except (ValueError, ZeroDivisionError, np.linalg.LinAlgError) as error:
+                readout.extra = {"note": str(error)}
+        return readout, y, response
+
+    # -- figure --------------------------------------------------------------------------
+
+    def _build_figure(self) -> None:
+        self.figure = Figure(figsize=(8.6, 5.0), layout="constrained")
+        grid = self.figure.add_gridspec(2, 2, height_ratios=(1.25, 1.0))
+        self.ax_y = self.figure.add_subplot(grid[0, 0])
+        self.ax_pz = self.figure.add_subplot(grid[1, 0])
+        self.ax_mag = self.figure.add_subplot(grid[0, 1])
+        self.ax_phase = self.figure.add_subplot(grid[1, 1], sharex=self.ax_mag)
+        label, unit = self._labels
+        plots.time_axes(self.ax_y, label, unit, title=f"step response (input step {self.step:g})")
+        plots.bode_axes(self.ax_mag, self.ax_phase, title="Bode plot")
+        self.ax_pz.set_xlabel("real part σ in 1/s")
+        self.ax_pz.set_ylabel("imag. part ω in rad/s")
+        self.ax_pz.set_title("poles (×) and zeros (○)")
+        self.ax_pz.axvline(0.0, color="0.3", linewidth=0.9)
+        self.ax_pz.axhline(0.0, color="0.3", linewidth=0.9)
+        self.ax_mag.set_xlim(self.omega[0], self.omega[-1])
+        _steady_axes(self.ax_y, self.ax_pz, self.ax_mag)
+        _fixed_ylabel(self.ax_phase)
+        nothing_t = np.zeros_like(self.t)
+        nothing_w = np.zeros_like(self.omega)
+        moving = []
+        if self.compare is not None:
+            self.line_compare, = self.ax_y.plot(self.t, nothing_t, "--", color="0.5", linewidth=1.2,
+                                                label=self._compare_label)
+            self.line_compare_mag, = self.ax_mag.semilogx(self.omega, nothing_w, "--", color="0.5", linewidth=1.2)
+            self.line_compare_phase, = self.ax_phase.semilogx(self.omega, nothing_w, "--", color="0.5",
+                                                              linewidth=1.2)
+            moving += [self.line_compare]
+            self._draw_compare_frequency()
+        self.line_final, = self.ax_y.plot(self.t, nothing_t, ":", color="0.35", linewidth=1.0,
+                                          label="final value")
+        self.line_y, = self.ax_y.plot(self.t, nothing_t, color="C0", label="response y")
+        self.ax_y.legend(loc="lower right", fontsize=8)
+        self.line_mag, = self.ax_mag.semilogx(self.omega, nothing_w, color="C0")
+        self.line_phase, = self.ax_phase.semilogx(self.omega, nothing_w, color="C0")
+        self.line_poles, = self.ax_pz.plot([], [], "x", color="C1", markersize=9, markeredgewidth=2)
+        self.line_zeros, = self.ax_pz.plot([], [], "o", color="C2", markersize=8, markerfacecolor="none",
+                                           markeredgewidth=1.8)
+        self.banner = _banner(self.ax_y)
+        moving += [self.line_final, self.line_y, self.line_mag, self.line_phase, self.line_poles,
+                   self.line_zeros, self.banner]
+        self._live = live.LiveFigure(self.figure, moving)
+
+    def _draw_compare_frequency(self) -> None:
+        c = self.compare
+        magnitude, phase = _bode_lines(_safe_frequency_response(c.A, c.B, c.C, c.D, self.omega))
+        self.line_compare_mag.set_ydata(magnitude)
+        self.line_compare_phase.set_ydata(phase)
+
+    def _compare_step(self) -> np.ndarray:
+        c = self.compare
+        return sim.simulate(c.A, c.B, c.C, c.D, self.t, np.full(self.t.size, self.step))[0]
+
+    def _draw(self, readout: SystemReadout, y: np.ndarray, response: np.ndarray) -> None:
+        t = self.t
+        self.ax_y.set_xlim(t[0], t[-1])
+        compare = self._compare_step() if self.compare is not None else None
+        final = readout.dc_gain * self.step if readout.stable else np.nan
+        if readout.stability == "unstable" or readout.message:
+            # A window around the step scaled by the last stable static gain; the rest is clipped.
+            scale = abs(self.step) * self._static_scale
+            limits = (-1.5 * scale, 2.5 * scale) if self.step > 0 else (-2.5 * scale, 1.5 * scale)
+            text = readout.message or "UNSTABLE — response clipped"
+            self.banner.set_text(_short(text))
+            self.banner.set_visible(True)
+        else:
+            data = y if compare is None else np.concatenate([y, compare])
+            include = (0.0,) if not np.isfinite(final) else (0.0, final)
+            limits = live.steady_limits(self._shown_limits(self.ax_y), data, include=include)
+            if readout.stability == "marginally stable":
+                self.banner.set_text("not asymptotically stable: poles on the imaginary axis")
+                self.banner.set_visible(True)
+            else:
+                self.banner.set_visible(False)
+        self.ax_y.set_ylim(*limits)
+        self.line_y.set_data(t, np.clip(y, *limits))
+        self.line_final.set_data(t, np.full(t.size, final))
+        if compare is not None:
+            self.line_compare.set_data(t, np.clip(compare, *limits))
+
+        magnitude_db, phase_deg = _bode_lines(response)
+        self.line_mag.set_ydata(magnitude_db)
+        self.line_phase.set_ydata(phase_deg)
+        mags = magnitude_db if self.compare is None else np.concatenate(
+            [magnitude_db, self.line_compare_mag.get_ydata()])
+        self.ax_mag.set_ylim(*live.steady_limits(self._shown_limits(self.ax_mag), mags))
+        phases = phase_deg if self.compare is None else np.concatenate(
+            [phase_deg, self.line_compare_phase.get_ydata()])
+        phases = phases[np.isfinite(phases)]
+        low, high = (phases.min(), phases.max()) if phases.size else (-90.0, 0.0)
+        self.ax_phase.set_ylim(45.0 * np.floor(low / 45.0) - 10, 45.0 * np.ceil(high / 45.0) + 10)
+
+        points = np.concatenate([readout.poles, readout.zeros])
+        points = points[np.isfinite(points)]
+        self.line_poles.set_data(readout.poles.real, readout.poles.imag)
+        self.line_zeros.set_data(readout.zeros.real, readout.zeros.imag)
+        reach = float(np.max(np.abs(points))) if points.size else 1.0
+        reach = max(float(np.max(np.abs(points.imag))), 0.25 * reach, 1e-9) if points.size else 1.0
+        self.ax_pz.set_xlim(*live.steady_limits(self._shown_limits(self.ax_pz, "x"), points.real,
+                                                include=(0.0,), pad=0.15))
+        self.ax_pz.set_ylim(*live.steady_limits(self._shown_limits(self.ax_pz), [-reach, reach],
+                                                include=(-1e-3, 1e-3), pad=0.15))
+
+    def _readout_table(self, readout: SystemReadout) -> str:
+        unit = self._labels[1]
+        colours = {"stable": "#2e7d32", "marginally stable": "#ef6c00", "unstable": "#c62828"}
+        if readout.message:
+            state = f"<span style='color:#c62828'><b>{html.escape(readout.message)}</b></span>"
+        else:
+            name = readout.stability.upper() if readout.stability == "unstable" else readout.stability
+            state = f"<span style='color:{colours[readout.stability]}'><b>{name}</b></span>"
+        rows = [("system", state)]
+        metrics = readout.metrics
+        if metrics is not None:
+            rows += [
+                ("static gain", _fmt(readout.dc_gain)),
+                ("final value", _fmt(metrics.final_value, unit)),
+                ("overshoot", _fmt(metrics.overshoot, "%")),
+                ("rise time (10–90 %)", _fmt(metrics.rise_time, "s")),
+                ("settling time (2 %)", _fmt(metrics.settling_time, "s") if np.isfinite(metrics.settling_time)
+                 else "not settled"),
+                ("peak", _fmt(metrics.peak, unit)),
+            ]
+        if readout.poles.size:
+            dominant = readout.poles[np.argmax(readout.poles.real)]
+            magnitude = abs(dominant)
+            zeta = -dominant.real / magnitude if magnitude > 0 else float("nan")
+            rows += [("dominant pole ζ", _fmt(zeta)), ("dominant pole ω_n", _fmt(magnitude, "rad/s"))]
+        for name, value in readout.extra.items():
+            shown = _fmt(value) if isinstance(value, (int, float, np.floating)) else html.escape(str(value))
+            rows.append((html.escape(str(name)), shown))
+        rows.append(("poles", html.escape(analysis.format_poles(readout.poles))))
+        if readout.zeros.size:
+            rows.append(("zeros", html.escape(analysis.format_poles(readout.zeros))))
+        return _readout_grid(rows)
+
+    def update(self) -> None:
+        """Recompute for the current slider values and redraw."""
+        readout, y, response = self.evaluate(self.values)
+        self._draw(readout, y, response)
+        self.readout = readout
+        self._readout_html.value = self._readout_table(readout)
+        self._live.render()
+
+
+def system_explorer(system_of_params: Callable[..., control.LTI], params: Mapping,
+                    **options) -> SystemExplorer:
+    """Explore an LTI system live: its step response, Bode plot and poles as sliders move.
+
+    Parameters
+    ----------
+    system_of_params : callable
+        Builds the system from the parameters by name, e.g.
+        ``lambda zeta, wn: control.tf([wn**2], [1, 2*zeta*wn, wn**2])``; returns
+        a python-control transfer function or state-space model. A ``ValueError``
+        it raises is shown as a message instead of a traceback.
+    params : dict of str to Param or tuple
+        Slider range of each parameter: ``Param(low, high, value, scale=...)`` or
+        ``(low, high, value[, "log"])``.
+    **options
+        ``input``, ``output`` (the channel of a MIMO model, by name or index);
+        ``step`` (height of the input step); ``t_final`` (s; by default the time
+        span follows the system's slowest pole, rounded to 1-2-5) and
+        ``n_points``; ``omega`` (lowest, highest frequency in rad/s);
+        ``output_label`` and ``output_unit``; ``title``; ``readouts``, a function
+        ``(system, values) -> {name: number or text}`` for readouts of the lab's
+        own; ``compare``, a fixed system drawn dashed for comparison, and
+        ``compare_label``.
+
+    Returns
+    -------
+    SystemExplorer
+        Displays itself as the last expression of a cell. Readouts: stable,
+        marginally stable or UNSTABLE (with a banner, and the response clipped),
+        static gain, overshoot, rise and settling time, peak, damping and natural
+        frequency of the dominant pole, poles and zeros.
+
+    Examples
+    --------
+    >>> import control
+    >>> from course_lib import widgets
+    >>> explorer = widgets.system_explorer(
+    ...     lambda zeta, wn: control.tf([wn**2], [1.0, 2 * zeta * wn, wn**2]),
+    ...     {"zeta": (-0.3, 2.0, 0.5), "wn": (0.5, 10.0, 2.0, "log")}, t_final=20.0)
+    """
+    return SystemExplorer(system_of_params, params, **options)
+
+
+
+@dataclass(frozen=True)
+class Curve:
+    """One line of a :class:`Panel`: which computed curve it shows, and how.
+
+    Parameters
+    ----------
+    key : str
+        The name under which the compute function returns the curve.
+    label : str, optional
+        Legend entry (none when omitted).
+    style : str, optional
+        Matplotlib format string, e.g. ``"-"``, ``"--"``, ``"o"``.
+    color : str, optional
+        Line colour (the course's colour cycle by default).
+    """
+
+    key: str
+    label: str | None = None
+    style: str = "-"
+    color: str | None = None
+
+    @classmethod
+    def coerce(cls, spec) -> "Curve":
+        """A :class:`Curve` from itself or from the key alone."""
+        if isinstance(spec, Curve):
+            return spec
+        if isinstance(spec, str):
+            return cls(spec)
+        raise ValueError(f"A curve must be a Curve or the name of a computed curve, got {spec!r}.")
+
+
+@dataclass(frozen=True)
+class Panel:
+    """One axes of a :class:`CurveExplorer` and the curves drawn in it.
+
+    Parameters
+    ----------
+    curves : sequence of Curve or str
+        The curves, by the keys the compute function uses.
+    ylabel, unit : str, optional
+        The quantity on the vertical axis and its unit.
+    xlabel : str, optional
+        Label of the horizontal axis (with its unit).
+    xscale : {"linear", "log"}, optional
+        Scale of the horizontal axis.
+    xlim, ylim : tuple of float, optional
+        Fixed limits. Without them the limits follow the data (and change
+        rarely, see :func:`course_lib.live.steady_limits`); with ``ylim`` the
+        data are clipped into it.
+    include : sequence of float, optional
+        Values the vertical axis always shows (e.g. 0).
+    title : str, optional
+        Title of the axes.
+    """
+
+    curves: tuple
+    ylabel: str = ""
+    unit: str = ""
+    xlabel: str = "time t in s"
+    xscale: str = "linear"
+    xlim: tuple | None = None
+    ylim: tuple | None = None
+    include: tuple = ()
+    title: str | None = None
+
+    def __post_init__(self):
+        curves = (self.curves,) if isinstance(self.curves, (str, Curve)) else tuple(self.curves)
+        if not curves:
+            raise ValueError("A panel needs at least one curve.")
+        object.__setattr__(self, "curves", tuple(Curve.coerce(c) for c in curves))
+        one_of("xscale", self.xscale, ("linear", "log"))
+        for name in ("xlim", "ylim"):
+            limits = getattr(self, name)
+            if limits is not None:
+                low, high = (finite(f"{name} low", limits[0]), finite(f"{name} high", limits[1]))
+                if not low < high or (name == "xlim" and self.xscale == "log" and low <= 0):
+                    raise ValueError(f"{name} must be (low, high) with low < high (and low > 0 on a log "
+                                     f"axis), got {limits!r}.")
+                object.__setattr__(self, name, (low, high))
+
+
+@dataclass
+class Frame:
+    """What a compute function of a :class:`CurveExplorer` returns for one slider setting.
+
+    Parameters
+    ----------
+    curves : dict of str to (array_like, array_like)
+        Each curve's ``(x, y)`` data by key; a key left out hides the curve.
+    readouts : dict of str to number or str, optional
+        Readouts shown beside the sliders, in this order.
+    banner : str, optional
+        A warning shown across the first panel (e.g. "UNSTABLE"); empty for none.
+    """
+
+    curves: dict
+    readouts: dict = field(default_factory=dict)
+    banner: str = ""
+
+    @classmethod
+    def coerce(cls, result) -> "Frame":
+        """A :class:`Frame` from itself, a dict of curves, or a tuple ``(curves, readouts[, banner])``."""
+        if isinstance(result, Frame):
+            return result
+        if isinstance(result, Mapping):
+            return cls(dict(result))
+        if isinstance(result, tuple) and 2 <= len(result) <= 3:
+            return cls(dict(result[0]), dict(result[1]), *result[2:])
+        raise ValueError("The compute function must return a widgets.Frame, a dict of curves "
+                         f"{{key: (x, y)}}, or (curves, readouts[, banner]); got {type(result).__name__}.")
+
+
+class CurveExplorer(_SliderExplorer):
+    """Live explorer of curves computed from parameters; build it with :func:`curve_explorer`.
+
+    Attributes
+    ----------
+    sliders : dict of str to ipywidgets slider
+        One slider per parameter, by name.
+    figure : matplotlib.figure.Figure
+        One axes per panel (:attr:`axes`), built once.
+    lines : dict of str to matplotlib line
+        The line of each curve, by key.
+    readout : Frame
+        What the compute function returned for the current slider positions.
+    banner : matplotlib.text.Text
+        The warning across the first panel.
+    widget : ipywidgets.VBox
+        The whole explorer; displaying the explorer displays it.
+    """
+
+    def __init__(self, compute: Callable[..., Frame], params: Mapping, panels, *, title: str = "",
+                 columns: int = 1, figsize: tuple[float, float] | None = None):
+        if not callable(compute):
+            raise ValueError("compute must be a function of the parameters that returns the curves "
+                             "(a widgets.Frame).")
+        self._init_controls(params, title)
+        panels = [panels] if isinstance(panels, Panel) else list(panels)
+        if not panels or not all(isinstance(panel, Panel) for panel in panels):
+            raise ValueError("panels must be one widgets.Panel or a list of them.")
+        keys = [curve.key for panel in panels for curve in panel.curves]
+        if len(set(keys)) != len(keys):
+            raise ValueError(f"Each curve key may appear in one panel only; got {keys}.")
+        if int(columns) != columns or columns < 1:
+            raise ValueError(f"columns must be a whole number >= 1, got {columns!r}.")
+        self.compute = compute
+        self.panels = panels
+        self._columns = int(columns)
+        self._build_figure(figsize)
+        self._init_layout()
+        self.update()
+
+    def _build_figure(self, figsize) -> None:
+        rows = -(-len(self.panels) // self._columns)
+        if figsize is None:
+            figsize = (8.6, min(2.2 + 2.0 * rows, 7.0)) if self._columns > 1 else (8.0, 1.2 + 1.9 * rows)
+        self.figure = Figure(figsize=figsize, layout="constrained")
+        grid = self.figure.add_gridspec(rows, self._columns)
+        self.axes, self.lines = [], {}
+        for index, panel in enumerate(self.panels):
+            ax = self.figure.add_subplot(grid[index // self._columns, index % self._columns])
+            ax.set_xscale(panel.xscale)
+            plots.time_axes(ax, panel.ylabel, panel.unit, title=panel.title, xlabel=panel.xlabel)
+            if panel.xlim is not None:
+                ax.set_xlim(*panel.xlim)
+            if panel.ylim is not None:
+                ax.set_ylim(*panel.ylim)
+            for curve in panel.curves:
+                options = {"label": curve.label} if curve.label else {}
+                if curve.color:
+                    options["color"] = curve.color
+                self.lines[curve.key], = ax.plot([], [], curve.style, **options)
+            if any(curve.label for curve in panel.curves):
+                ax.legend(loc="upper right", fontsize=8)
+            _steady_axes(ax)
+            self.axes.append(ax)
+        self.banner = _banner(self.axes[0])
+        self._live = live.LiveFigure(self.figure, list(self.lines.values()) + [self.banner])
+
+    def evaluate(self, values: Mapping) -> Frame:
+        """The frame for parameter ``values``; a ``ValueError`` becomes a banner, not a traceback."""
+        try:
+            return Frame.coerce(self.compute(**values))
+        except (ValueError, ZeroDivisionError, np.linalg.LinAlgError) as error:
+            return Frame({}, {}, str(error))
+
+    @staticmethod
+    def _log_limits(current, x) -> tuple[float, float]:
+        x = x[np.isfinite(x) & (x > 0)]
+        if x.size == 0:
+            return current if current is not None else (1e-1, 1e1)
+        low, high = float(x.min()), float(x.max())
+        if current is not None and current[0] <= low and high <= current[1]:
+            return current
+        if high <= low:
+            low, high = low / 10.0, high * 10.0
+        return low / 1.5, high * 1.5
+
+    def _draw(self, frame: Frame) -> None:
+        for panel, ax in zip(self.panels, self.axes):
+            xs, ys = [], []
+            for curve in panel.curves:
+                line = self.lines[curve.key]
+                data = frame.curves.get(curve.key)
+                if data is None:
+                    line.set_data([], [])
+                    continue
+                x, y = (np.atleast_1d(np.asarray(part, dtype=float)) for part in data)
+                if x.shape != y.shape:
+                    frame.banner = frame.banner or f"curve {curve.key!r}: x and y differ in length"
+                    line.set_data([], [])
+                    continue
+                if panel.ylim is not None:
+                    y = np.clip(y, *panel.ylim)
+                line.set_data(x, y)
+                xs.append(x)
+                ys.append(y)
+            x_all = np.concatenate(xs) if xs else np.zeros(0)
+            y_all = np.concatenate(ys) if ys else np.zeros(0)
+            if panel.xlim is None:
+                current = self._shown_limits(ax, "x")
+                if panel.xscale == "log":
+                    ax.set_xlim(*self._log_limits(current, x_all))
+                else:
+                    finite_x = x_all[np.isfinite(x_all)]
+                    if finite_x.size:
+                        # Time axes: the data span, fixed while it stays the same.
+                        ax.set_xlim(*live.steady_limits(current, finite_x, pad=0.0, grow=0.0, fill=0.9))
+            if panel.ylim is None:
+                ax.set_ylim(*live.steady_limits(self._shown_limits(ax), y_all, include=panel.include))
+        self.banner.set_text(_short(frame.banner))
+        self.banner.set_visible(bool(frame.banner))
+
+    def _readout_table(self, frame: Frame) -> str:
+        rows = []
+        for name, value in frame.readouts.items():
+            if isinstance(value, (int, float, np.integer, np.floating)):
+                shown = _fmt(float(value))
+            else:
+                shown = html.escape(str(value))
+            rows.append((html.escape(str(name)), shown))
+        if frame.banner:
+            rows.append(("note", f"<span style='color:#c62828'>{html.escape(frame.banner)}</span>"))
+        return _readout_grid(rows, columns=2)
+
+    def update(self) -> None:
+        """Recompute for the current slider values and redraw."""
+        frame = self.evaluate(self.values)
+        self._draw(frame)
+        self.readout = frame
+        self._readout_html.value = self._readout_table(frame)
+        self._live.render()
+
+
+def curve_explorer(compute: Callable[..., Frame], params: Mapping, panels, **options) -> CurveExplorer:
+    """Explore curves computed from parameters live: e.g. a nonlinear against a linear model.
+
+    Parameters
+    ----------
+    compute : callable
+        Computes one frame from the parameters by name and returns a
+        :class:`Frame` (curves ``{key: (x, y)}``, readouts, banner), or just the
+        dict of curves, or ``(curves, readouts[, banner])``. A ``ValueError`` it
+        raises is shown as a banner instead of a traceback.
+    params : dict of str to Param or tuple
+        Slider range of each parameter.
+    panels : Panel or list of Panel
+        The axes, each with the keys of the curves it draws.
+    **options
+        ``title``; ``columns`` (panels per row, default 1); ``figsize`` (inches).
+
+    Returns
+    -------
+    CurveExplorer
+        Displays itself as the last expression of a cell.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from course_lib import widgets
+    >>> t = np.linspace(0.0, 10.0, 201)
+    >>> explorer = widgets.curve_explorer(
+    ...     lambda a: widgets.Frame({"y": (t, np.exp(-a * t))}, {"y(10 s)": float(np.exp(-10 * a))}),
+    ...     {"a": (0.1, 2.0, 0.5)}, widgets.Panel(["y"], ylabel="y"))
+    """
+    return CurveExplorer(compute, params, panels, **options)

@@ -141,3 +141,18 @@ def test_disturbance_needs_an_input():
     with pytest.raises(ValueError, match="disturbance_input"):
         widgets.loop_explorer(models.cruise_car(), lambda Kp: design.pid(Kp), {"Kp": (0.0, 1.0, 0.5)},
                               control_input="tau", disturbance=(1.0, 1.0))
+
+
+def test_explorer_axes_stay_put_under_the_course_style():
+    import matplotlib as mpl
+
+    from course_lib import plots
+
+    with mpl.rc_context():
+        plots.use_course_style()            # turns on constrained layout for ordinary figures
+        explorer = cruise_explorer()
+        assert explorer.figure.get_layout_engine() is None
+        before = [ax.get_position().bounds for ax in explorer.figure.axes]
+        explorer.set(Kp=9000.0, Ki=4000.0)
+        explorer.set(Kp=-1000.0)
+        assert [ax.get_position().bounds for ax in explorer.figure.axes] == before
