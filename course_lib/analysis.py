@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from ._validate import finite
+
 __all__ = [
     "StepMetrics",
     "Margins",
@@ -22,6 +24,11 @@ __all__ = [
     "loop_margins",
     "frequency_response",
     "format_poles",
+    "relative_degree",
+    "properness",
+    "BodeFactors",
+    "Harmonic",
+    "harmonic_fit",
 ]
 
 #: Real parts above ``-STABILITY_TOL`` count as not asymptotically stable.
@@ -217,3 +224,229 @@ def format_poles(poles, digits: int = 3) -> str:
         elif pole.imag > 0:
             shown.append(f"{number(pole.real)} ± {number(pole.imag)}j")
     return ", ".join(shown) if shown else "none"
+
+
+def _polynomials(system, den=None) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator coefficients (highest power first) of a SISO system."""
+    if den is not None:
+        num = system
+    elif isinstance(system, control.TransferFunction):
+        if system.ninputs != 1 or system.noutputs != 1:
+            raise ValueError("system must have one input and one output (SISO).")
+        num, den = system.num[0][0], system.den[0][0]
+    elif isinstance(system, control.StateSpace):
+        if system.ninputs != 1 or system.noutputs != 1:
+            raise ValueError("system must have one input and one output (SISO).")
+        tf = control.ss2tf(system)
+        num, den = tf.num[0][0], tf.den[0][0]
+    else:
+        raise ValueError("system must be a python-control transfer function or state-space model, "
+                         "or the numerator coefficients followed by den=[...] (highest power first).")
+
+    def trimmed(name: str, coefficients) -> np.ndarray:
+        try:
+            coefficients = np.atleast_1d(np.asarray(coefficients, dtype=float))
+        except (TypeError, ValueError):
+            raise ValueError(f"The {name} must be a list of real coefficients, got {coefficients!r}.") from None
+        if coefficients.ndim != 1 or not np.all(np.isfinite(coefficients)):
+            raise ValueError(f"The {name} must be a flat list of finite coefficients, got {coefficients!r}.")
+        scale = np.max(np.abs(coefficients)) if coefficients.size else 0.0
+        if scale == 0.0:
+            raise ValueError(f"The {name} polynomial is zero.")
+        first = int(np.argmax(np.abs(coefficients) > 1e-12 * scale))
+        return coefficients[first:]
+
+    return trimmed("numerator", num), trimmed("denominator", den)
+
+
+def relative_degree(system, den=None) -> int:
+    """Relative degree ``r = n - m`` of a SISO transfer function (lecture iii).
+
+    ``n`` is the degree of the denominator (the number of poles), ``m`` that of
+    the numerator (the number of zeros). Leading coefficients that are zero
+    (or below 1e-12 of the largest) do not count.
+
+    Parameters
+    ----------
+    system : control.TransferFunction, control.StateSpace or array_like
+        The system; or its numerator coefficients (highest power of ``s``
+        first), with ``den`` given.
+    den : array_like, optional
+        Denominator coefficients, when ``system`` is a numerator.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> relative_degree([1.0], den=[2.0, 1.0])        # 1 / (2 s + 1)
+    1
+    """
+    num, den = _polynomials(system, den)
+    return int((den.size - 1) - (num.size - 1))
+
+
+def properness(system, den=None) -> str:
+    """Whether a SISO transfer function is strictly proper, biproper or improper.
+
+    ``r = n - m > 0``: strictly proper (causal, zero gain at high frequency);
+    ``r = 0``: biproper (a feed-through, finite non-zero high-frequency gain);
+    ``r < 0``: improper (not causal, cannot be implemented). Arguments as for
+    :func:`relative_degree`.
+
+    Returns
+    -------
+    {"strictly proper", "biproper", "improper"}
+    """
+    r = relative_degree(system, den)
+    return "strictly proper" if r > 0 else "biproper" if r == 0 else "improper"
+
+
+@dataclass(frozen=True)
+class BodeFactors:
+    """A transfer function in Bode (time-constant) form, and its straight-line asymptotes.
+
+    ::
+
+        G(s) = k s^origin prod(1 + s/z_i) prod(1 + 2 zeta s/w + (s/w)^2)
+                          / (prod(1 + s/p_i) prod(1 + 2 zeta s/w + (s/w)^2))
+
+    Parameters
+    ----------
+    k : float
+        Gain (not 0); a negative gain adds -180 deg of phase.
+    zeros, poles : sequence of float
+        Break frequencies in rad/s (> 0) of the real zeros and poles
+        (``1 + s/w``: a zero or pole at ``s = -w``, in the left half plane).
+    origin : int
+        Zeros at the origin (``s^origin``); negative for poles there
+        (integrators).
+    complex_zeros, complex_poles : sequence of (float, float)
+        ``(w_n, zeta)`` of second-order factors ``1 + 2 zeta s/w_n + (s/w_n)^2``,
+        ``w_n > 0`` in rad/s and ``0 <= zeta < 1``.
+
+    Examples
+    --------
+    Example 11 of lecture iii, ``G(s) = 10 (1 + s) / ((1 + s/100)(1 + s/10))``:
+
+    >>> G = BodeFactors(k=10.0, zeros=[1.0], poles=[100.0, 10.0])
+    """
+
+    k: float = 1.0
+    zeros: tuple = ()
+    poles: tuple = ()
+    origin: int = 0
+    complex_zeros: tuple = ()
+    complex_poles: tuple = ()
+
+    def __post_init__(self):
+        k = finite("k (gain)", self.k)
+        if k == 0.0:
+            raise ValueError(f"k (gain) must be a finite number other than 0, got {self.k!r}.")
+        if int(self.origin) != self.origin:
+            raise ValueError(f"origin must be a whole number of zeros (> 0) or poles (< 0) at s = 0, "
+                             f"got {self.origin!r}.")
+        for name in ("zeros", "poles"):
+            values = tuple(float(w) for w in np.atleast_1d(getattr(self, name)))
+            if any(not np.isfinite(w) or w <= 0 for w in values):
+                raise ValueError(f"{name} must be break frequencies in rad/s, each > 0; got {values!r}.")
+            object.__setattr__(self, name, values)
+        for name in ("complex_zeros", "complex_poles"):
+            pairs = tuple((float(w), float(z)) for w, z in getattr(self, name))
+            if any(not (np.isfinite(w) and w > 0 and 0 <= z < 1) for w, z in pairs):
+                raise ValueError(f"{name} must be (w_n, zeta) pairs with w_n > 0 rad/s and 0 <= zeta < 1; "
+                                 f"got {pairs!r}.")
+            object.__setattr__(self, name, pairs)
+        object.__setattr__(self, "k", k)
+        object.__setattr__(self, "origin", int(self.origin))
+
+    def transfer_function(self) -> control.TransferFunction:
+        """The exact transfer function, as a python-control system."""
+        num, den = np.array([self.k]), np.array([1.0])
+        for w in self.zeros:
+            num = np.polymul(num, [1.0 / w, 1.0])
+        for w in self.poles:
+            den = np.polymul(den, [1.0 / w, 1.0])
+        for w, zeta in self.complex_zeros:
+            num = np.polymul(num, [1.0 / w**2, 2.0 * zeta / w, 1.0])
+        for w, zeta in self.complex_poles:
+            den = np.polymul(den, [1.0 / w**2, 2.0 * zeta / w, 1.0])
+        if self.origin > 0:
+            num = np.polymul(num, np.r_[1.0, np.zeros(self.origin)])
+        elif self.origin < 0:
+            den = np.polymul(den, np.r_[1.0, np.zeros(-self.origin)])
+        return control.tf(num, den)
+
+    def asymptotes(self, omega) -> tuple[np.ndarray, np.ndarray]:
+        """Straight-line asymptotes of magnitude (dB) and phase (deg) at ``omega`` (rad/s).
+
+        Magnitude: each real factor is flat (0 dB) below its break frequency and
+        rises (zero) or falls (pole) by 20 dB per decade above it; a
+        second-order factor by 40 dB per decade above ``w_n`` (its resonance is
+        not drawn); ``s^origin`` adds ``20 origin log10(w)``. Phase: a real
+        factor turns by 45 deg per decade from a tenth of its break frequency
+        to ten times it (0 to +-90 deg); a second-order factor steps by +-180 deg
+        at ``w_n``; the origin adds ``90 origin`` deg.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(magnitude_db, phase_deg)``.
+        """
+        omega = np.asarray(omega, dtype=float)
+        if np.any(~np.isfinite(omega)) or np.any(omega <= 0):
+            raise ValueError("omega must hold frequencies in rad/s, each > 0.")
+        decades = np.log10(omega)
+        magnitude = np.full(omega.shape, 20.0 * np.log10(abs(self.k))) + 20.0 * self.origin * decades
+        phase = np.full(omega.shape, 90.0 * self.origin + (-180.0 if self.k < 0 else 0.0))
+        for sign, breaks in ((1.0, self.zeros), (-1.0, self.poles)):
+            for w in breaks:
+                above = np.maximum(decades - np.log10(w), 0.0)
+                magnitude += sign * 20.0 * above
+                phase += sign * 45.0 * np.clip(decades - np.log10(w) + 1.0, 0.0, 2.0)
+        for sign, pairs in ((1.0, self.complex_zeros), (-1.0, self.complex_poles)):
+            for w, _zeta in pairs:
+                magnitude += sign * 40.0 * np.maximum(decades - np.log10(w), 0.0)
+                phase += sign * 180.0 * (omega >= w)
+        return magnitude, phase
+
+
+@dataclass(frozen=True)
+class Harmonic:
+    """A sinusoid ``offset + amplitude sin(omega t + phase)`` (phase in rad, in (-pi, pi])."""
+
+    amplitude: float
+    phase: float
+    offset: float
+
+
+def harmonic_fit(t, y, omega: float) -> Harmonic:
+    """Amplitude and phase of the sinusoid of frequency ``omega`` in a signal, by least squares.
+
+    Fits ``y(t) ~ a sin(omega t) + b cos(omega t) + c``, which gives
+    ``amplitude = sqrt(a^2 + b^2)`` and ``phase = atan2(b, a)``. Use it on the
+    steady-state part of a response (after the transient has decayed), best
+    over a whole number of periods.
+
+    Parameters
+    ----------
+    t, y : array_like
+        Time points in s and the signal (1-D, the same length, at least 3 points).
+    omega : float
+        Frequency in rad/s (> 0).
+
+    Returns
+    -------
+    Harmonic
+    """
+    omega = float(omega)
+    if not np.isfinite(omega) or omega <= 0:
+        raise ValueError(f"omega (frequency) must be a positive number in rad/s, got {omega!r}.")
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.ndim != 1 or t.shape != y.shape or t.size < 3:
+        raise ValueError("t and y must be 1-D arrays of the same length (at least 3 points).")
+    basis = np.column_stack([np.sin(omega * t), np.cos(omega * t), np.ones_like(t)])
+    (a, b, c), *_ = np.linalg.lstsq(basis, y, rcond=None)
+    return Harmonic(float(np.hypot(a, b)), float(np.arctan2(b, a)), float(c))

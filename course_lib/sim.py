@@ -9,12 +9,14 @@ moment the state leaves a bound it returns ``nan`` instead of numbers near
 
 from __future__ import annotations
 
+import control
 import numpy as np
+import scipy.integrate
 import scipy.linalg
 
 from ._validate import finite, positive
 
-__all__ = ["time_grid", "step_input", "zoh_matrices", "simulate"]
+__all__ = ["time_grid", "step_input", "zoh_matrices", "simulate", "simulate_nonlinear"]
 
 
 def time_grid(t_final: float, n_points: int = 601) -> np.ndarray:
@@ -101,3 +103,75 @@ def simulate(A, B, C, D, t, u, x0=None, bound: float = 1e8) -> np.ndarray:
                 states[start + int(np.argmax(outside)):] = np.nan
                 break
     return C @ states.T + D @ u
+
+
+def simulate_nonlinear(system: control.NonlinearIOSystem, t, x0, u=0.0, rtol: float = 1e-8,
+                       atol: float = 1e-10, bound: float = 1e8) -> np.ndarray:
+    """States of a nonlinear system ``x' = f(t, x, u)`` on the grid ``t``, by ``scipy.integrate.solve_ivp``.
+
+    An adaptive Runge-Kutta method of order 8 (``DOP853``) integrates the
+    system's own update function; the states are reported at the points of
+    ``t``. When a state leaves ``bound`` the integration stops and the rest is
+    ``nan``, as in :func:`simulate`.
+
+    Parameters
+    ----------
+    system : control.NonlinearIOSystem
+        The system (e.g. :func:`course_lib.models.pendulum`); a
+        ``control.StateSpace`` is one too.
+    t : array_like
+        Increasing time points in s, starting at the initial time.
+    x0 : array_like
+        Initial state, in the system's state order.
+    u : float, array_like or callable, optional
+        The inputs: constant (one number, or one per input), or a function
+        ``u(t)`` returning them.
+    rtol, atol : float, optional
+        Relative and absolute tolerances of the integrator.
+    bound : float, optional
+        Magnitude of a state at which the system counts as diverged.
+
+    Returns
+    -------
+    numpy.ndarray
+        States, shape ``(n_states, len(t))``.
+    """
+    if not isinstance(system, control.NonlinearIOSystem):
+        raise ValueError(f"system must be a control.NonlinearIOSystem (control.nlsys), got "
+                         f"{type(system).__name__}; for linear systems use sim.simulate.")
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0) or not np.all(np.isfinite(t)):
+        raise ValueError("t must be an increasing 1-D grid of time points (use sim.time_grid).")
+    n = system.nstates
+    x0 = np.asarray(x0, dtype=float).reshape(-1)
+    if x0.size != n or not np.all(np.isfinite(x0)):
+        raise ValueError(f"x0 must hold {n} finite initial values, one per state {system.state_labels}; "
+                         f"got {x0.size}.")
+    if callable(u):
+        def inputs(time):
+            return np.broadcast_to(np.asarray(u(time), dtype=float), (system.ninputs,))
+    else:
+        constant = np.broadcast_to(np.asarray(u, dtype=float), (system.ninputs,)).copy()
+        if not np.all(np.isfinite(constant)):
+            raise ValueError(f"u must be finite, got {u!r}.")
+
+        def inputs(_time):
+            return constant
+
+    def rhs(time, x):
+        return system.dynamics(time, x, inputs(time))
+
+    def diverged(_time, x):
+        return bound - float(np.max(np.abs(x)))
+    diverged.terminal = True
+
+    with np.errstate(over="ignore", invalid="ignore"):
+        solution = scipy.integrate.solve_ivp(rhs, (t[0], t[-1]), x0, method="DOP853", t_eval=t,
+                                             rtol=rtol, atol=atol, events=diverged)
+    states = np.full((n, t.size), np.nan)
+    states[:, :solution.y.shape[1]] = solution.y
+    if solution.status == 1:                 # stopped by the divergence event
+        states[:, max(solution.y.shape[1] - 1, 0):] = np.nan
+    elif solution.status < 0:
+        raise ValueError(f"The integration failed: {solution.message}")
+    return states

@@ -17,6 +17,17 @@ the figure is a :class:`~course_lib.live.LiveFigure`: its axes, ticks and
 labels are drawn once and only the moving lines are redrawn per frame, shown as
 an image widget. ``renderer="canvas"`` shows it on an ipympl canvas instead,
 redrawn whole on each move (slower; kept for comparison).
+
+Two more explorers cover what is not a feedback loop, both on a
+:class:`~course_lib.live.LiveFigure`:
+
+* :func:`system_explorer` — an LTI system given as a function of parameters:
+  step response, Bode plot, poles and zeros, with readouts (stable, marginally
+  stable or UNSTABLE, overshoot, rise and settling time, static gain, dominant
+  damping, poles) and readouts of the lab's own;
+* :func:`curve_explorer` — any curves computed from parameters (say a
+  nonlinear simulation against its linearization), in panels of the lab's
+  choosing, with readouts and a banner.
 """
 
 from __future__ import annotations
@@ -701,7 +712,7 @@ class SystemExplorer(_SliderExplorer):
         self._static_scale = 1.0
         self._fixed_t_final = None if t_final is None else positive("t_final", t_final, "in s")
 
-        first = self._channel(self.system_of_params(**{n: p.value for n, p in self.params.items()}))
+        first, _ = self._channel(self.system_of_params(**{n: p.value for n, p in self.params.items()}))
         if self._fixed_t_final is not None:
             horizon = self._fixed_t_final
         else:
@@ -709,7 +720,8 @@ class SystemExplorer(_SliderExplorer):
         self.t = sim.time_grid(horizon, self._n_points)
         self.omega = self._default_omega(first) if omega is None else \
             np.logspace(np.log10(omega[0]), np.log10(omega[1]), 400)
-        self.compare = None if compare is None else self._channel(compare)
+        self.compare = None if compare is None else self._channel(compare)[0]
+        self._compare_cache = (None, None)
         self._compare_label = compare_label
         self._build_figure()
         self._init_layout()
@@ -717,8 +729,12 @@ class SystemExplorer(_SliderExplorer):
 
     # -- computation ---------------------------------------------------------------------
 
-    def _channel(self, system) -> control.StateSpace:
-        """The SISO channel from the chosen input to the chosen output, as a state-space model."""
+    def _channel(self, system) -> tuple[control.StateSpace, np.ndarray | None]:
+        """The SISO channel from the chosen input to the chosen output, as a state-space model.
+
+        Returns the model and, for a transfer function, its zeros (``None``: compute them
+        from the state-space model).
+        """
         if not isinstance(system, control.LTI):
             raise ValueError(f"system_of_params must return a python-control system, got "
                              f"{type(system).__name__}.")
@@ -732,8 +748,7 @@ class SystemExplorer(_SliderExplorer):
             state_space = control.ss(state_space.A, state_space.B[:, iu:iu + 1],
                                      state_space.C[iy:iy + 1, :], state_space.D[iy:iy + 1, iu:iu + 1])
             zeros = None
-        state_space.course_zeros = zeros
-        return state_space
+        return state_space, zeros
 
     def _horizon(self, poles) -> float | None:
         """A time span that shows the step response settle (rounded to 1-2-5), or None."""
@@ -771,13 +786,12 @@ class SystemExplorer(_SliderExplorer):
         """
         readout = SystemReadout(values=dict(values))
         try:
-            system = self._channel(self.system_of_params(**values))
+            system, zeros = self._channel(self.system_of_params(**values))
         except (ValueError, np.linalg.LinAlgError) as error:
             readout.message = str(error)
             return readout, np.full(self.t.shape, np.nan), np.full(self.omega.shape, np.nan, dtype=complex)
         A, B, C, D = system.A, system.B, system.C, system.D
         readout.poles = np.linalg.eigvals(A) if system.nstates else np.zeros(0, dtype=complex)
-        zeros = system.course_zeros
         readout.zeros = np.asarray(system.zeros() if zeros is None else zeros, dtype=complex)
         readout.stability = _stability(readout.poles)
         self._retime(readout.poles)
@@ -848,8 +862,13 @@ class SystemExplorer(_SliderExplorer):
         self.line_compare_phase.set_ydata(phase)
 
     def _compare_step(self) -> np.ndarray:
-        c = self.compare
-        return sim.simulate(c.A, c.B, c.C, c.D, self.t, np.full(self.t.size, self.step))[0]
+        """The comparison's step response on the current time grid (recomputed when the grid changes)."""
+        span, response = self._compare_cache
+        if span != self.t[-1]:
+            c = self.compare
+            response = sim.simulate(c.A, c.B, c.C, c.D, self.t, np.full(self.t.size, self.step))[0]
+            self._compare_cache = (self.t[-1], response)
+        return response
 
     def _draw(self, readout: SystemReadout, y: np.ndarray, response: np.ndarray) -> None:
         t = self.t

@@ -1,0 +1,186 @@
+"""Checks of lab 03, hands-on session 3: a first-order ODE three ways.
+
+The task (slides, lecture iii): ``2 y'(t) + y(t) = u(t)``, ``y(0) = 0``, excited
+by a unit step ``u(t) = h(t)``. (1) Solve it in the time domain; (2) solve it in
+the Laplace domain (partial fractions); (3) implement the back-transformed
+solution and compare it with a simulation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from . import Check, CheckFailed, as_signal
+
+__all__ = ["FirstOrderTask", "TASK", "reference_solution", "task1", "task2", "task3"]
+
+
+@dataclass(frozen=True)
+class FirstOrderTask:
+    """Values of hands-on session 3: ``a y' + b y = u`` with a step of height ``step``."""
+
+    a: float = 2.0          # s, coefficient of y'
+    b: float = 1.0          # coefficient of y
+    y0: float = 0.0         # initial value y(0)
+    step: float = 1.0       # height of the input step
+    t_final: float = 15.0   # s, over seven time constants
+
+    @property
+    def tau(self) -> float:
+        """Time constant ``a / b`` in s."""
+        return self.a / self.b
+
+    def system(self) -> control.TransferFunction:
+        """``G(s) = Y(s)/U(s) = 1 / (a s + b)``."""
+        return control.tf([1.0], [self.a, self.b])
+
+    def Y(self, s):
+        """Laplace transform of the response: ``Y(s) = (step/s + a y0) / (a s + b)``."""
+        s = np.asarray(s, dtype=complex)
+        return (self.step / s + self.a * self.y0) / (self.a * s + self.b)
+
+
+#: The hands-on values every check of lab 03 uses.
+TASK = FirstOrderTask()
+
+
+def reference_solution(t, y0: float | None = None, step: float | None = None) -> np.ndarray:
+    """``y(t) = y0 e^(-t/tau) + (step/b) (1 - e^(-t/tau))``, the solution of the task's ODE."""
+    t = np.asarray(t, dtype=float)
+    y0 = TASK.y0 if y0 is None else y0
+    step = TASK.step if step is None else step
+    decay = np.exp(-t / TASK.tau)
+    return y0 * decay + step / TASK.b * (1.0 - decay)
+
+
+#: Agreement levels a verdict may name (words, so that they print the same everywhere).
+_BOUNDS = ((1e-9, "1e-9"), (1e-6, "1e-6"), (1e-3, "1e-3"))
+
+
+def _number(value: float) -> str:
+    """A short number that prints the same on every machine (no -0, no rounding noise)."""
+    return f"{round(float(value), 9) + 0.0:.3g}"
+
+
+def _agreement(difference: float) -> str:
+    """``difference`` as words that print the same on every machine."""
+    for bound, text in _BOUNDS:
+        if difference < bound:
+            return f"to within {text}"
+    return f"to {difference:.1g}"
+
+
+def _time(t) -> np.ndarray:
+    t = as_signal("t", t)
+    if abs(t[0]) > 1e-12 or t[-1] < 5 * TASK.tau or np.any(np.diff(t) <= 0):
+        raise CheckFailed(f"t should increase from 0 to at least {5 * TASK.tau:g} s (five time constants), "
+                          "e.g. t = np.linspace(0, TASK.t_final, 301).")
+    return t
+
+
+def _compare(check: Check, t, given, expected, name: str, tolerance: float, hint: str) -> float:
+    given = as_signal(name, given, t.size)
+    error = np.abs(given - expected)
+    worst = int(np.argmax(error))
+    check.require(error[worst] <= tolerance,
+                  f"{name} at t = {t[worst]:.3g} s is {given[worst]:.4g}, the solution is "
+                  f"{expected[worst]:.4g}. {hint}")
+    return float(error[worst])
+
+
+def task1(y_free, y_step, t) -> None:
+    """Task 1: the solution in the time domain.
+
+    Parameters
+    ----------
+    y_free : callable
+        ``y_free(t, y0)``: the solution of the homogeneous ODE ``2 y' + y = 0``
+        from ``y(0) = y0`` (the free, own dynamics).
+    y_step : array_like
+        The solution of ``2 y' + y = h(t)``, ``y(0) = 0`` at the points ``t``
+        (from the homogeneous solution by variation of constants).
+    t : array_like
+        Time points in s, from 0.
+    """
+    with Check("Task 1 (time domain)") as check:
+        t = _time(t)
+        check.require(callable(y_free), "y_free should be a function y_free(t, y0).")
+        for y0 in (1.0, -3.0, 0.5):
+            try:
+                free = np.asarray(y_free(t, y0), dtype=float)
+            except (TypeError, ValueError) as error:
+                raise CheckFailed(f"y_free(t, {y0:g}) failed: {error}") from None
+            _compare(check, t, free, reference_solution(t, y0=y0, step=0.0), f"y_free(t, {y0:g})", 1e-6,
+                     f"The homogeneous ODE a y' + b y = 0 gives y = y0 e^(-(b/a) t): the time constant is "
+                     f"a/b = {TASK.tau:g} s.")
+        _compare(check, t, y_step, reference_solution(t), "y_step", 1e-6,
+                 "With k(t) from k' = e^(t/tau) u(t)/a, y = k(t) e^(-t/tau); for the unit step the forced "
+                 "part settles at u/b.")
+        check.passed(f"y(t) = 1 - e^(-t/{TASK.tau:g}): free dynamics e^(-t/{TASK.tau:g}) plus the forced "
+                     f"response, which settles at {TASK.step / TASK.b:g}.")
+
+
+def task2(residues, poles, direct=0.0) -> None:
+    """Task 2: the solution in the Laplace domain, as partial fractions.
+
+    ``Y(s) = sum_i residues[i] / (s - poles[i]) + direct``, as
+    ``scipy.signal.residue`` returns it (``direct`` may be its empty array).
+
+    Parameters
+    ----------
+    residues, poles : array_like
+        Residues and poles of ``Y(s) = U(s) G(s)``.
+    direct : float or array_like, optional
+        The polynomial (here constant) part; 0 for a strictly proper ``Y(s)``.
+    """
+    with Check("Task 2 (Laplace domain)") as check:
+        try:
+            residues = np.atleast_1d(np.asarray(residues, dtype=complex))
+            poles = np.atleast_1d(np.asarray(poles, dtype=complex))
+            direct = np.atleast_1d(np.asarray(direct, dtype=complex))
+        except (TypeError, ValueError):
+            raise CheckFailed("residues, poles and direct should be numbers or arrays of numbers.") from None
+        check.require(residues.ndim == poles.ndim == 1 and residues.size == poles.size,
+                      "residues and poles should be two arrays of the same length, one residue per pole.")
+        check.require(direct.size <= 1, "Y(s) is strictly proper: there is no polynomial part beyond a constant.")
+        constant = complex(direct[0]) if direct.size else 0.0
+        expected_poles = np.array([0.0, -TASK.b / TASK.a])
+        check.require(
+            poles.size == 2 and np.allclose(np.sort_complex(poles), np.sort_complex(expected_poles), atol=1e-9),
+            f"Y(s) = U(s) G(s) with U(s) = 1/s (unit step) and G(s) = 1/({TASK.a:g} s + {TASK.b:g}) has the "
+            f"poles s = 0 and s = -{TASK.b / TASK.a:g}; you gave {np.round(poles, 6).tolist()}.")
+        s = np.array([0.3 + 1.0j, 2.0, -1.0 + 0.5j, 5.0j, -3.0])
+        given = np.sum(residues[None, :] / (s[:, None] - poles[None, :]), axis=1) + constant
+        check.require(np.allclose(given, TASK.Y(s), rtol=1e-8, atol=1e-12),
+                      "the partial fractions do not add up to Y(s) = 1/(s (2 s + 1)): compute each residue as "
+                      "lim (s - p) Y(s) for s -> p (cover-up rule), or use scipy.signal.residue.")
+        pairs = sorted(zip(residues, poles), key=lambda pair: -pair[1].real)
+        shown = ", ".join(f"residue {_number(r.real)} at s = {_number(p.real)}" for r, p in pairs)
+        check.passed(f"{shown}: y(t) = 1 - e^(-t/{TASK.tau:g}).")
+
+
+def task3(t, y_laplace, y_sim) -> None:
+    """Task 3: the back-transformed solution, implemented, against a simulation.
+
+    Parameters
+    ----------
+    t : array_like
+        Time points in s, from 0.
+    y_laplace : array_like
+        The inverse transform of task 2, evaluated at ``t``.
+    y_sim : array_like
+        A simulation of the system (e.g. ``control.step_response`` or
+        ``scipy.integrate.solve_ivp``) at ``t``.
+    """
+    with Check("Task 3 (implementation against simulation)") as check:
+        t = _time(t)
+        expected = reference_solution(t)
+        _compare(check, t, y_laplace, expected, "y_laplace", 1e-6,
+                 "y(t) is the sum of residue * e^(pole t) over the partial fractions of task 2.")
+        _compare(check, t, y_sim, expected, "y_sim", 1e-4,
+                 f"Simulate G(s) = 1/({TASK.a:g} s + {TASK.b:g}) with a unit step on the same time points.")
+        difference = float(np.max(np.abs(as_signal("y_laplace", y_laplace) - as_signal("y_sim", y_sim))))
+        check.passed(f"the formula and the simulation agree {_agreement(difference)}.")
