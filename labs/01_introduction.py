@@ -132,17 +132,19 @@ widgets.loop_explorer(
 #
 # The course library builds this loop (`loops.close_loop`) from the car model and a controller
 # (`design.pid`); its static gain gives the steady state without any simulation. We check both formulas
-# with the slides' car, $m = 1000$ kg and $b = 400$ N·s/m, at $V = 20$ m/s and a road force of 5000 N.
+# with the slides' car, $m = 1000$ kg and $b = 400$ N·s/m, at $V = 20$ m/s and a road force of 5000 N,
+# with gains that are *not* the answer to the hands-on tasks.
 
 # %%
-car = models.cruise_car(m=1000.0, b=400.0)
+m_car, b_car = 1000.0, 400.0                      # kg, N s/m
+car = models.cruise_car(m=m_car, b=b_car)
 V, R_road, Kp_demo = 20.0, 5000.0, 2000.0
 
 p_demo = loops.close_loop(car, design.pid(Kp_demo), control_input="tau", disturbance_input="R",
                           output="v")
 v_ss = p_demo.dc_gain()[0] @ [V, R_road]          # row y = v, columns (V, R)
 print(f"P  control: v_ss = {v_ss:.3f} m/s, e_ss = {V - v_ss:.3f} m/s;"
-      f" formula b/Kp v + R/Kp = {400.0 / Kp_demo * v_ss + R_road / Kp_demo:.3f} m/s")
+      f" formula b/Kp v + R/Kp = {b_car / Kp_demo * v_ss + R_road / Kp_demo:.3f} m/s")
 
 pi_demo = loops.close_loop(car, design.pid(Kp_demo, Ki=500.0), control_input="tau",
                            disturbance_input="R", output="v")
@@ -153,12 +155,14 @@ print(f"PI control: v_ss = {v_ss_pi:.3f} m/s, e_ss = {abs(V - v_ss_pi):.3f} m/s"
 # A note on the slides' numbers. The hands-on session uses $R = 15000$ N for the "inclination road
 # disturbance" on a car of 1000 kg. The gravity pull down a slope of angle $\alpha$ is
 # $m g \sin\alpha \le m g \approx 9810$ N, so no road can produce 15000 N on this car: it would need
-# $\sin\alpha = 1.53$. We keep the slides' value — read it as a generic large resisting force — because
-# it makes the difference between P and PI control impossible to miss.
+# $\sin\alpha = 1.53$. The friction is generous too: $b = 400$ N·s/m means 8 kN of drag at 20 m/s, several
+# times a real car's. We keep the slides' values — read $R$ as a generic large resisting force — because
+# they make the difference between P and PI control impossible to miss.
 
 # %%
 g = 9.81
-print(f"m g = {1000.0 * g:.0f} N; R = 15000 N would need sin(alpha) = {15000.0 / (1000.0 * g):.2f}")
+print(f"m g = {m_car * g:.0f} N; R = 15000 N would need sin(alpha) = {15000.0 / (m_car * g):.2f}; "
+      f"drag b V at 20 m/s = {b_car * 20.0:.0f} N")
 
 # %% [markdown]
 # ## 3 Feedforward versus feedback
@@ -169,22 +173,22 @@ print(f"m g = {1000.0 * g:.0f} N; R = 15000 N would need sin(alpha) = {15000.0 /
 # Below, both drive the car to 20 m/s; after 30 s the road force of the hands-on session switches on.
 
 # %%
-t = np.linspace(0.0, 60.0, 601)
-road = np.where(t > 30.0, 15000.0, 0.0)
-tau_feedforward = np.full_like(t, 400.0 * V)         # tau = b V from the model
-open_loop = control.forced_response(car, timepts=t, inputs=[tau_feedforward, road])
+t_ff = np.linspace(0.0, 60.0, 601)
+road = np.where(t_ff > 30.0, 15000.0, 0.0)
+tau_feedforward = np.full_like(t_ff, b_car * V)      # tau = b V from the model
+open_loop = control.forced_response(car, timepts=t_ff, inputs=[tau_feedforward, road])
 
-feedback_loop = loops.close_loop(car, design.pid(1600.0, Ki=1000.0), control_input="tau",
+feedback_loop = loops.close_loop(car, design.pid(3000.0, Ki=2000.0), control_input="tau",
                                  disturbance_input="R", output="v")
-closed = control.forced_response(feedback_loop.to_statespace(), timepts=t,
-                                 inputs=[np.full_like(t, V), road])
+closed = control.forced_response(feedback_loop.to_statespace(), timepts=t_ff,
+                                 inputs=[np.full_like(t_ff, V), road])
 print(f"after 60 s: feedforward v = {open_loop.outputs[0, -1]:.1f} m/s, "
       f"feedback (PI) v = {closed.outputs[0, -1]:.2f} m/s")
 
 # %%
 fig, ax = plt.subplots(figsize=(7.5, 3.4))
-ax.plot(t, open_loop.outputs[0], label="feedforward τ = b V")
-ax.plot(t, closed.outputs[0], label="feedback, PI: τ = Kp e + Ki ∫e")
+ax.plot(t_ff, open_loop.outputs[0], label="feedforward τ = b V")
+ax.plot(t_ff, closed.outputs[0], label="feedback, PI: τ = Kp e + Ki ∫e")
 ax.axhline(V, color="0.4", linestyle="--", linewidth=1.0, label="command V")
 ax.axvline(30.0, color="C3", linestyle=":", linewidth=1.0, label="road force on")
 plots.time_axes(ax, "speed v", "m/s", "Feedforward cannot see the disturbance")
@@ -196,6 +200,14 @@ plt.show()
 # rolls backwards once the force exceeds $b V$: it cannot know. The feedback loop is faster *and* returns
 # to 20 m/s. Feedforward is still useful: combined with feedback it takes load off the controller
 # (lecture vii, prefilters).
+#
+# **Feedback is everywhere, and not new.** The lecture's Example 3 asks for a motor speed that is
+# variable, accurate and independent of the load: the DC motor of lab 02 with a speed sensor in the loop.
+# Example 4, the room thermostat, switches the heating on and off by the measured temperature — feedback
+# with the simplest possible controller. And perhaps the first industrial feedback controller, James
+# Watt's centrifugal (flyball) governor of 1788, measured the engine speed with rotating weights and
+# throttled the steam, so that the speed "is kept nearly uniform, notwithstanding variations in the
+# driving-power or the resistance": disturbance rejection, in the words of its time.
 
 # %% [markdown]
 # ## 4 Notation and requirements
@@ -232,21 +244,32 @@ plt.show()
 # actuators; model it; simplify the model; analyse it; decide the specifications; choose the type of
 # controller; design it to meet the specifications (or relax them); simulate; repeat if needed; choose
 # hardware and software and implement; tune on line.
+#
+# **The synthesis problem** in its general form: a *generalized plant* has two kinds of inputs — the
+# exogenous inputs $w$ (references, disturbances, noise) and the control inputs $u$ — and two kinds of
+# outputs — the signals $z$ we want small (errors, efforts) and the measurements $y$. Given a set of such
+# plants (the model and its uncertainty), a set of inputs $w$ and a bound on the size of $z$, design an
+# implementable controller $y \to u$ that keeps $z$ within the bound. How "size" is measured (power, peak
+# amplitude) depends on the task. The car is the simplest case: $w = (V, R)$, $z = e$, $y = v$, $u = \tau$.
 
 # %% [markdown]
 # ## 5 Stability: where the poles are
 #
 # An LTI system is **stable** if all roots of its transfer function's denominator — its **poles** — have
-# negative real parts (they lie in the left half of the $s$-plane), and **unstable** otherwise. A pole
-# on the imaginary axis gives an oscillation that never decays (marginal stability; in nonlinear systems
-# a closed periodic trajectory, a limit cycle, plays that role).
+# negative real parts (they lie in the left half of the $s$-plane), and **unstable** otherwise. Poles on
+# the imaginary axis sit on the border: a simple pole at 0 gives a response that neither decays nor
+# grows, a simple pair at $\pm j\omega$ an oscillation of constant amplitude, and repeated poles there
+# a response that grows (*marginal* stability, which the smallest change of a parameter tips either
+# way). Nonlinear systems can also settle into a *limit cycle*, an isolated periodic orbit whose amplitude
+# does not depend on where the motion started — a different phenomenon, which linear models cannot show.
 #
-# For the PI-controlled car the closed-loop denominator is $m s^2 + (b + K_p) s + K_i$. Its poles move
-# with the gains: below, three settings — the last one with a negative $K_p$ that over-compensates the
-# friction, so that $b + K_p < 0$.
+# For the PI-controlled car the closed-loop denominator is $m s^2 + (b + K_p) s + K_i$. By the
+# coefficients of this second-order polynomial, every $K_p > -b$ with $K_i > 0$ is stable: for this plant
+# only a *negative* $K_p$ — positive feedback that over-compensates the friction — can destabilize the
+# loop. Below, a stable setting and two with $b + K_p \le 0$.
 
 # %%
-settings = {"Kp = 1600, Ki = 1000": (1600.0, 1000.0),
+settings = {"Kp = 3000, Ki = 2000": (3000.0, 2000.0),
             "Kp = -400, Ki = 1000": (-400.0, 1000.0),
             "Kp = -600, Ki = 1000": (-600.0, 1000.0)}
 fig, (ax_step, ax_poles) = plt.subplots(1, 2, figsize=(9.5, 3.6))
@@ -272,7 +295,38 @@ plt.show()
 # comes first in every list of requirements.
 
 # %% [markdown]
-# ## 6 Hands-on session 1: cruise control
+# ## 6 From MATLAB / Simulink to python-control
+#
+# The slides' sessions use MATLAB and Simulink. The same steps in Python (`import control`):
+#
+# | MATLAB / Simulink | python-control |
+# |---|---|
+# | `G = tf([1], [1000 400])` | `G = control.tf([1], [1000, 400])` |
+# | `sys = ss(A, B, C, D)` | `sys = control.ss(A, B, C, D)` (name signals with `inputs=`, `outputs=`) |
+# | `C = pid(Kp, Ki)` | `C = control.tf([Kp, Ki], [1, 0])`, or `design.pid(Kp, Ki)` (course library, state space) |
+# | `L = C*G`, `parallel(G1, G2)` | `L = C * G`, `control.parallel(G1, G2)` |
+# | `T = feedback(C*G, 1)` (reference to output) | `T = control.feedback(C * G, 1)` |
+# | `Td = -feedback(G, C)` (road force to speed: R brakes the car) | `Td = -control.feedback(G, C)` |
+# | Simulink blocks wired by lines | `control.interconnect([...], inputs=..., outputs=...)` with named signals |
+# | `step(T)` | `control.step_response(T).plot()` |
+# | `[y, t] = lsim(T, u, t)` | `control.forced_response(T, timepts=t, inputs=u)` |
+# | `stepinfo(T)` | `control.step_info(T)` |
+# | `pole(T)`, `zero(T)`, `dcgain(T)` | `T.poles()`, `T.zeros()`, `control.dcgain(T)` |
+# | `bode(L)`, `margin(L)` | `control.bode_plot(L)`, `control.stability_margins(L)` |
+#
+# As a check of the table: the P-controlled car's reference response built with `control.feedback`
+# is the same system as the loop `loops.close_loop` built in section 2.
+
+# %%
+C_p = control.tf([Kp_demo], [1.0])
+T_feedback = control.feedback(C_p * car[0, 0], 1)        # car[0, 0]: from tau to v
+T_ours = p_demo.to_statespace()[0, 0]                     # from r to y
+w = np.logspace(-2, 2, 50)
+difference = np.max(np.abs(T_feedback.frequency_response(w).complex - T_ours.frequency_response(w).complex))
+print(f"control.feedback and loops.close_loop give the same system: {difference < 1e-9}")
+
+# %% [markdown]
+# ## 7 Hands-on session 1: cruise control
 #
 # For the car of Example 2,
 #
@@ -296,28 +350,51 @@ print(TASK)
 # closes the loop of section 4 around a plant; `.to_statespace()` gives a python-control system with
 # inputs $(r, d)$ and outputs $(y, u, e)$ that `control.forced_response` simulates, and `TASK.inputs(t)`
 # gives the rows $(V(t), R(t))$ of the task (`TASK.inputs(t, with_road_force=False)` without the hill).
+# Any other correct way — `control.feedback` and superposition, `control.interconnect`, your own ODE
+# solver with a small enough step — passes the checks too.
 #
+# **Explore first.** The explorer starts at a PI setting that is far too slow. Raise the gains until the
+# speed settles within 2 % of $V$ before the hill and is back within 2 % by 60 s — and watch what it costs
+# in force (lower left) and in phase margin. What happens to the overshoot when $K_i$ grows while $K_p$
+# stays small?
+
+# %% tags=["nbval-ignore-output"]
+widgets.loop_explorer(
+    TASK.car(), lambda Kp, Ki: design.pid(Kp, Ki),
+    {"Kp": widgets.Param(-1000.0, 10000.0, 500.0, unit="N·s/m"),
+     "Ki": widgets.Param(0.0, 5000.0, 100.0, unit="N/m")},
+    control_input="tau", disturbance_input="R", output="v",
+    reference=TASK.V, disturbance=(TASK.R, TASK.t_R), t_final=TASK.t_final,
+    output_label="speed v", output_unit="m/s", effort_label="traction force τ", effort_unit="N",
+    title="Cruise control with the road force of hands-on session 1",
+)
+
+# %% [markdown]
 # ### Task 1 — PI design
 #
-# Choose $K_p$ and $K_i$ so that the speed settles within 2 % of $V$ before the hill at 30 s and is back
-# within 2 % before 60 s. *Hint:* the closed-loop denominator $m s^2 + (b + K_p) s + K_i$ can be matched to
-# $m (s^2 + 2\zeta\omega_n s + \omega_n^2)$ for a damping $\zeta$ and natural frequency $\omega_n$ you choose.
-# Simulate on `t = np.linspace(0, TASK.t_final, 601)` and store the speed in `v1`.
+# Define the gains `Kp` (N·s/m) and `Ki` (N/m) of a PI controller for which the speed settles within 2 %
+# of $V$ before the hill at 30 s and is back within 2 % before 60 s. Simulate the step response with the
+# road force on `t = np.linspace(0, TASK.t_final, 601)`, store the speed in `v1` and plot it.
+#
+# *Hint:* the loop from $V$ to $v$ is $T(s) = \dfrac{K_p s + K_i}{m s^2 + (b + K_p) s + K_i}$. Matching
+# the denominator to $m (s^2 + 2\zeta\omega_n s + \omega_n^2)$ places the poles for a damping $\zeta$ and a
+# natural frequency $\omega_n$ you choose; the zero at $-K_i/K_p$ adds some overshoot on top.
 
 # %% exercise="01.task1" tags=["exercise"]
 # BEGIN SOLUTION
-zeta, omega_n = 1.0, 1.0                        # critically damped, about 5 s to settle
-Kp = 2 * zeta * omega_n * TASK.m - TASK.b       # m (b + Kp)/m = 2 zeta omega_n m
-Ki = omega_n**2 * TASK.m
-car = TASK.car()
-pi_loop = loops.close_loop(car, design.pid(Kp, Ki), control_input="tau", disturbance_input="R", output="v")
+zeta, omega_n = 1.0, 1.0           # double pole at -1; the zero at -Ki/Kp = -0.625 adds 4 % overshoot
+Kp = 2 * zeta * omega_n * TASK.m - TASK.b       # (b + Kp)/m = 2 zeta omega_n
+Ki = omega_n**2 * TASK.m                        # Ki/m = omega_n^2
+pi_loop = loops.close_loop(TASK.car(), design.pid(Kp, Ki), control_input="tau", disturbance_input="R",
+                           output="v")
 t = np.linspace(0.0, TASK.t_final, 601)
 v1 = control.forced_response(pi_loop.to_statespace(), timepts=t, inputs=TASK.inputs(t)).outputs[0]
 
 fig, ax = plt.subplots(figsize=(7.5, 3.2))
-ax.plot(t, v1, label=f"PI: Kp = {Kp:.0f}, Ki = {Ki:.0f}")
+ax.plot(t, v1, color="C0", label=f"PI: Kp = {Kp:.0f}, Ki = {Ki:.0f}")
 ax.axhline(TASK.V, color="0.4", linestyle="--", linewidth=1.0, label="command V")
-plots.time_axes(ax, "speed v", "m/s", "Task 1: PI cruise control, road force from 30 s")
+ax.axvline(TASK.t_R, color="C3", linestyle=":", linewidth=1.0, label="road force on")
+plots.time_axes(ax, "speed v", "m/s", "Task 1: PI cruise control")
 ax.legend(loc="lower right")
 plt.show()
 # END SOLUTION
@@ -326,25 +403,9 @@ plt.show()
 lab01.task1(Kp, Ki, t, v1)
 
 # %% [markdown]
-# **Explore your design.** The road force pulls the speed down at 30 s; how deep, and for how long,
-# depends on both gains. Can you halve the dip? What does it cost in force (lower left)? What happens to
-# the phase margin when $K_i$ grows while $K_p$ stays small?
-
-# %% tags=["nbval-ignore-output"]
-widgets.loop_explorer(
-    TASK.car(), lambda Kp, Ki: design.pid(Kp, Ki),
-    {"Kp": widgets.Param(-1000.0, 10000.0, 1600.0, unit="N·s/m"),
-     "Ki": widgets.Param(0.0, 5000.0, 1000.0, unit="N/m")},
-    control_input="tau", disturbance_input="R", output="v",
-    reference=TASK.V, disturbance=(TASK.R, TASK.t_R), t_final=TASK.t_final,
-    output_label="speed v", output_unit="m/s", effort_label="traction force τ", effort_unit="N",
-    title="Cruise control with the road force of hands-on session 1",
-)
-
-# %% [markdown]
 # ### Task 2 — without the integral part
 #
-# Keep your $K_p$, set $K_i = 0$, simulate the same run and store the speed in `v2`. Compute the
+# Keep your `Kp`, set $K_i = 0$, simulate the same run and store the speed in `v2`. Compute the
 # steady-state errors $e = V - v$ the loop settles to before the road force (`e2_before`) and long after
 # it (`e2_after`) from the steady-state equation of section 2.
 
@@ -358,9 +419,10 @@ e2_before = TASK.V - Kp * TASK.V / (TASK.b + Kp)
 e2_after = TASK.V - (Kp * TASK.V - TASK.R) / (TASK.b + Kp)
 
 fig, ax = plt.subplots(figsize=(7.5, 3.2))
-ax.plot(t, v1, label="PI (task 1)")
-ax.plot(t, v2, label=f"P only: Kp = {Kp:.0f}, Ki = 0")
+ax.plot(t, v1, color="C0", label="PI (task 1)")
+ax.plot(t, v2, color="C1", label=f"P only: Kp = {Kp:.0f}, Ki = 0")
 ax.axhline(TASK.V, color="0.4", linestyle="--", linewidth=1.0, label="command V")
+ax.axvline(TASK.t_R, color="C3", linestyle=":", linewidth=1.0, label="road force on")
 plots.time_axes(ax, "speed v", "m/s", "Task 2: without integral action the error stays")
 ax.legend(loc="lower right")
 plt.show()
@@ -373,7 +435,7 @@ lab01.task2(Kp, t, v2, e2_before, e2_after)
 # %% [markdown]
 # ### Task 3 — without integral part and without road force
 #
-# Same $K_p$, $K_i = 0$, and $R(t) = 0$: simulate (`v3`) and give the steady-state error `e3`. Then
+# Same `Kp`, $K_i = 0$, and $R(t) = 0$: simulate (`v3`) and give the steady-state error `e3`. Then
 # answer in the markdown cell below: how does the error depend on $K_p$, and why can no finite $K_p$
 # make it zero?
 
@@ -382,10 +444,13 @@ lab01.task2(Kp, t, v2, e2_before, e2_after)
 v3 = control.forced_response(p_loop.to_statespace(), timepts=t,
                              inputs=TASK.inputs(t, with_road_force=False)).outputs[0]
 e3 = TASK.b * TASK.V / (TASK.b + Kp)            # e = V - Kp V / (b + Kp)
+# The answer: on a flat road e = b V / (b + Kp); the road term R/Kp of task 2 is gone. The error falls as
+# Kp grows but reaches 0 only for Kp -> infinity: a P controller needs an error to push against the
+# friction b v, and a larger Kp also means a larger force at the step, tau(0) = Kp V.
 
 fig, ax = plt.subplots(figsize=(7.5, 3.2))
-ax.plot(t, v2, label="P, with road force (task 2)")
-ax.plot(t, v3, label="P, no road force")
+ax.plot(t, v2, color="C1", label="P, with road force (task 2)")
+ax.plot(t, v3, color="C2", label="P, no road force")
 ax.axhline(TASK.V, color="0.4", linestyle="--", linewidth=1.0, label="command V")
 plots.time_axes(ax, "speed v", "m/s", "Task 3: P control on a flat road")
 ax.legend(loc="lower right")
@@ -397,40 +462,8 @@ print(f"e_ss without road force: {e3:.2f} m/s")
 lab01.task3(Kp, t, v3, e3)
 
 # %% [markdown]
-# *Your answer:* on a flat road the error is $e_{ss} = \frac{b}{b + K_p} V$ (the road term $R/K_p$ of
-# task 2 is gone). It falls as $K_p$ grows but reaches zero only for $K_p \to \infty$: the P controller
-# must see an error to push against the friction $b v$. Raising $K_p$ also raises the force at the
-# step, $\tau(0) = K_p V$; the integral part removes the error at finite gains.
-
-# %% [markdown]
-# ## From MATLAB / Simulink to python-control
-#
-# The slides' sessions use MATLAB and Simulink. The same steps in Python (`import control`):
-#
-# | MATLAB / Simulink | python-control |
-# |---|---|
-# | `G = tf([1], [1000 400])` | `G = control.tf([1], [1000, 400])` |
-# | `sys = ss(A, B, C, D)` | `sys = control.ss(A, B, C, D)` (name signals with `inputs=`, `outputs=`) |
-# | `G2 = C*G`, `parallel(G1, G2)` | `G2 = C * G`, `control.parallel(G1, G2)` |
-# | `T = feedback(C*G, 1)` | `T = control.feedback(C * G, 1)` |
-# | Simulink blocks wired by lines | `control.interconnect([...], inputs=..., outputs=...)` with named signals |
-# | `step(T)` | `control.step_response(T).plot()` |
-# | `[y, t] = lsim(T, u, t)` | `control.forced_response(T, timepts=t, inputs=u)` |
-# | `stepinfo(T)` | `control.step_info(T)` |
-# | `pole(T)`, `zero(T)`, `dcgain(T)` | `T.poles()`, `T.zeros()`, `control.dcgain(T)` |
-# | `bode(L)`, `margin(L)` | `control.bode_plot(L)`, `control.stability_margins(L)` |
-# | `pidtune`, `pid(Kp, Ki)` | `design.pid(Kp, Ki)` (course library) |
-#
-# As a check of the table: the P-controlled car's reference response built with `control.feedback`
-# is the same system as the loop we built above.
-
-# %%
-C_p = control.tf([Kp_demo], [1.0])
-T_feedback = control.feedback(C_p * car[0, 0], 1)        # car[0, 0]: from tau to v
-T_ours = p_demo.to_statespace()[0, 0]                     # from r to y
-w = np.logspace(-2, 2, 50)
-difference = np.max(np.abs(T_feedback.frequency_response(w).complex - T_ours.frequency_response(w).complex))
-print(f"control.feedback and loops.close_loop give the same system: {difference < 1e-9}")
+# *Your answer (double-click to edit):* how does the steady-state error depend on $K_p$, and why can no
+# finite $K_p$ make it zero?
 
 # %% [markdown]
 # ## Key takeaways
@@ -442,4 +475,5 @@ print(f"control.feedback and loops.close_loop give the same system: {difference 
 # - Requirements come in a fixed order of importance: stability first, then tracking and disturbance
 #   rejection, residual error, speed (bandwidth) and robustness.
 # - A linear loop is stable exactly when all its closed-loop poles have negative real parts; gains move
-#   the poles, and a wrong gain can move them into the right half plane.
+#   the poles. For the car only positive feedback ($K_p < -b$) moves them into the right half plane;
+#   plants with more dynamics (lab 07) turn unstable at gains that are merely too large.

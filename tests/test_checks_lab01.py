@@ -48,7 +48,18 @@ def test_task1_rejects_bad_designs(Kp, Ki, words, capsys):
 
 def test_task1_rejects_a_response_with_the_wrong_sign_of_the_road_force():
     v = simulate_car(1600.0, 1000.0, sign=-1.0)
-    expect_failure(lab01.task1, 1600.0, 1000.0, T, v, words="sign of R")
+    expect_failure(lab01.task1, 1600.0, 1000.0, T, v, words="R brakes the car")
+
+
+def test_task1_names_a_unit_step_and_a_runaway_loop():
+    v = simulate_car(1600.0, 1000.0) / TASK.V
+    expect_failure(lab01.task1, 1600.0, 1000.0, T, v, words="unit step")
+    expect_failure(lab01.task1, 1600.0, 1000.0, T, np.exp(T), words="unstable")
+
+
+def test_task1_hints_at_a_coarse_integration():
+    v = simulate_car(1600.0, 1000.0) + 0.5 * (T > 31.0) * np.exp(-(T - 31.0))
+    expect_failure(lab01.task1, 1600.0, 1000.0, T, v, words="smaller step")
 
 
 def test_task1_rejects_a_short_time_vector():
@@ -85,5 +96,10 @@ def test_task3_accepts_the_flat_road_error():
 
 def test_task3_rejects_the_response_with_road_force_and_a_wrong_error():
     Kp = 2500.0
-    expect_failure(lab01.task3, Kp, T, simulate_car(Kp, 0.0, road=True), 1.0, words="without the road")
-    expect_failure(lab01.task3, Kp, T, simulate_car(Kp, 0.0, road=False), 0.0, words="b V / \\(b \\+ Kp\\)")
+    expect_failure(lab01.task3, Kp, T, simulate_car(Kp, 0.0, road=True), 1.0, words="with_road_force=False")
+    expect_failure(lab01.task3, Kp, T, simulate_car(Kp, 0.0, road=False), 0.0, words="set the derivatives")
+
+
+def test_task2_and_task3_need_a_positive_gain():
+    expect_failure(lab01.task2, 0.0, T, simulate_car(0.0, 0.0), 20.0, 57.5, words="positive gain")
+    expect_failure(lab01.task3, 0.0, T, simulate_car(0.0, 0.0, road=False), 20.0, words="positive gain")

@@ -74,22 +74,52 @@ def _time(t) -> np.ndarray:
     return t
 
 
+def _within_tube(v, expected, tolerance) -> tuple[bool, int]:
+    """Whether ``v`` follows ``expected`` within ``tolerance``, forgiving a one-sample time shift.
+
+    The one-sample tube either side forgives where exactly R switches on (t > 30 or t >= 30).
+    Returns the verdict and the index of the worst point.
+    """
+    neighbours = np.vstack([np.roll(expected, 1), expected, np.roll(expected, -1)])
+    neighbours[0, 0], neighbours[2, -1] = expected[0], expected[-1]
+    outside = np.maximum(neighbours.min(axis=0) - v, v - neighbours.max(axis=0))
+    worst = int(np.argmax(outside))
+    return bool(outside[worst] <= tolerance), worst
+
+
+def _diagnose(t, v, Kp, Ki, with_road_force: bool) -> str:
+    """The likeliest reason why ``v`` is not the loop's response, as a hint."""
+    if not np.all(np.isfinite(v)) or np.max(np.abs(v)) > 1e3 * TASK.V:
+        return ("your response runs away: your loop is unstable. Check the feedback sign: "
+                "the controller sees e = V - v.")
+    candidates = [
+        (reference_response(Kp, Ki, t, not with_road_force),
+         "you simulated without the road force" if with_road_force
+         else "you simulated with the road force; here R(t) = 0 (TASK.inputs(t, with_road_force=False))"),
+        (reference_response(Kp, Ki, t, with_road_force) / TASK.V,
+         f"your response is the one to a unit step; the command is V = TASK.V = {TASK.V:g} m/s"),
+    ]
+    if with_road_force:
+        flipped = (2 * reference_response(Kp, Ki, t, False) - reference_response(Kp, Ki, t, True))
+        candidates.append((flipped, "R brakes the car: m dv/dt + b v + R = tau, so it enters with a minus sign"))
+    for expected, hint in candidates:
+        if _within_tube(v, expected, 0.02 * max(1.0, float(np.max(np.abs(expected)))))[0]:
+            return hint + "."
+    return ("check when the road force switches on (30 s) and that u = C(V - v); if you integrate the ODE "
+            "yourself, use a smaller step or control.forced_response.")
+
+
 def _same_response(check: Check, t, v, Kp, Ki, with_road_force: bool) -> np.ndarray:
     v = as_signal("v", v, len(t))
     expected = reference_response(Kp, Ki, t, with_road_force)
-    # A tube one sample wide either side forgives where exactly R switches on (t > 30 or t >= 30).
-    neighbours = np.vstack([np.roll(expected, 1), expected, np.roll(expected, -1)])
-    neighbours[0, 0], neighbours[2, -1] = expected[0], expected[-1]
     tolerance = 0.01 * max(TASK.V, float(np.max(np.abs(expected))))
-    outside = np.maximum(neighbours.min(axis=0) - v, v - neighbours.max(axis=0))
-    worst = int(np.argmax(outside))
+    close, worst = _within_tube(v, expected, tolerance)
     what = "with" if with_road_force else "without"
-    check.require(
-        outside[worst] <= tolerance,
-        f"your v(t) is not the response of the loop with Kp = {Kp:g}, Ki = {Ki:g} {what} the road "
-        f"force: at t = {t[worst]:.3g} s it is {v[worst]:.4g} m/s, the model gives {expected[worst]:.4g} m/s. "
-        "Check the sign of R (it brakes the car), when it switches on, and that u = C(V - v).",
-    )
+    if not close:
+        check.require(False, (
+            f"your v(t) is not the response of the loop with Kp = {Kp:g}, Ki = {Ki:g} {what} the road "
+            f"force: at t = {t[worst]:.3g} s it is {v[worst]:.4g} m/s, the model gives "
+            f"{expected[worst]:.4g} m/s. Likely: {_diagnose(t, v, Kp, Ki, with_road_force)}"))
     return expected
 
 
@@ -145,7 +175,7 @@ def task2(Kp, t, v, error_before, error_after) -> None:
     """
     with Check("Task 2 (P control with road force)") as check:
         Kp, _ = _gains(Kp)
-        check.require(Kp + TASK.b > 0, "with Kp <= -b the loop is unstable; pick Kp > 0.")
+        check.require(Kp > 0, f"use the Kp of task 1 (a positive gain), got Kp = {Kp:g}.")
         t = _time(t)
         _same_response(check, t, v, Kp, 0.0, with_road_force=True)
         for name, given, with_road in (("error_before", error_before, False), ("error_after", error_after, True)):
@@ -172,13 +202,13 @@ def task3(Kp, t, v, error) -> None:
     """
     with Check("Task 3 (P control, no road force)") as check:
         Kp, _ = _gains(Kp)
-        check.require(Kp + TASK.b > 0, "with Kp <= -b the loop is unstable; pick Kp > 0.")
+        check.require(Kp > 0, f"use the Kp of task 1 (a positive gain), got Kp = {Kp:g}.")
         t = _time(t)
         _same_response(check, t, v, Kp, 0.0, with_road_force=False)
         given = as_number("error", error)
         expected = _steady_state_error(Kp, 0.0, False)
         check.require(abs(given - expected) <= 1e-3 * max(1.0, abs(expected)),
-                      f"error = {given:.4g} m/s does not follow from the model: with R = 0 the steady "
-                      "state of m dv/dt + (b + Kp) v = Kp V gives e = V - v = b V / (b + Kp).")
+                      f"error = {given:.4g} m/s does not follow from the model: set the derivatives to "
+                      "zero in m dv/dt + (b + Kp) v = Kp V (no road force) and solve for e = V - v.")
         check.passed(f"e_ss = b V / (b + Kp) = {expected:.3g} m/s on a flat road; "
                      "only an infinite Kp would remove it.")
