@@ -339,7 +339,9 @@ t_explore = np.linspace(0.0, 10.0, 501)
 
 def pendulum_frame(theta0, damping):
     x0 = [np.radians(theta0), 0.0]
-    nonlinear = sim.simulate_nonlinear(models.pendulum(l=l, k_over_m=damping, g=g), t_explore, x0)[0]
+    # Plot accuracy is enough while dragging: a looser tolerance halves the integration time.
+    nonlinear = sim.simulate_nonlinear(models.pendulum(l=l, k_over_m=damping, g=g), t_explore, x0,
+                                       rtol=1e-6, atol=1e-8)[0]
     A = np.array([[0.0, 1.0], [-w0**2, -damping]])
     linear = sim.simulate(A, B_lin, [[1.0, 0.0]], [[0.0]], t_explore, np.zeros(t_explore.size), x0=x0)[0]
     error = np.degrees(nonlinear - linear)

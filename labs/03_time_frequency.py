@@ -441,11 +441,14 @@ rc_response = G_rc(1j * w_grid)
 
 
 def rc_frame(omega):
-    t_m, y_m, ratio, shift = measure(omega, periods=4, points_per_period=120)
+    # 40 points per period keep a fast input cheap to simulate; time is shown in periods of the input,
+    # so the axis stays the same whatever the frequency.
+    t_m, y_m, ratio, shift = measure(omega, periods=4, points_per_period=40)
     show = t_m >= t_m[-1] - 4 * 2 * np.pi / omega
+    periods = (t_m[show] - t_m[show][0]) * omega / (2 * np.pi)
     exact = G_rc(1j * omega)
     return widgets.Frame(
-        {"u": (t_m[show] - t_m[show][0], np.sin(omega * t_m[show])), "y": (t_m[show] - t_m[show][0], y_m[show]),
+        {"u": (periods, np.sin(omega * t_m[show])), "y": (periods, y_m[show]),
          "magnitude": (w_grid, 20 * np.log10(np.abs(rc_response))), "measured_mag": ([omega], [20 * np.log10(ratio)]),
          "phase": (w_grid, np.degrees(np.angle(rc_response))), "measured_phase": ([omega], [shift])},
         {"measured M": f"{ratio:.3f}", "|G(jω)|": f"{abs(exact):.3f}",
@@ -455,7 +458,8 @@ def rc_frame(omega):
 widgets.curve_explorer(
     rc_frame, {"omega": widgets.Param(0.1, 1000.0, 10.0, scale="log", label="input frequency ω", unit="rad/s")},
     [widgets.Panel([widgets.Curve("u", "input u", "--", color="0.45"), widgets.Curve("y", "output y")],
-                   "voltage", "V", xlabel="time in the last four periods, in s", ylim=(-1.1, 1.6)),
+                   "voltage", "V", xlabel="time in periods of the input, t ω / 2π (the last four)",
+                   xlim=(0.0, 4.0), ylim=(-1.1, 1.6)),
      widgets.Panel([widgets.Curve("magnitude", "|G(jω)|"), widgets.Curve("measured_mag", "measured", "o", color="C1")],
                    "magnitude", "dB", xlabel="frequency ω in rad/s", xscale="log", xlim=(0.1, 1000.0),
                    ylim=(-45.0, 5.0)),

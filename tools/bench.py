@@ -55,27 +55,58 @@ def _time_updates(explorer, frame, count):
         explorer.set(**{name: start_value})
     return times
 
-def _naive_frame(explorer, values):
-    """What a first attempt does: new figure, high-level calls, full PNG render."""
-    controller = explorer.controller(**values)
-    plant = explorer.plant
-    signals = explorer._signals
-    loop = loops.close_loop(plant, controller, disturbance_input=explorer._disturbance_input, **signals)
-    system = loop.to_statespace()
-    fig = plt.figure(figsize=(8.2, 4.8))
-    response = control.step_response(system[0, 0], timepts=explorer.t)
-    ax = fig.add_subplot(2, 2, 1)
-    ax.plot(response.time, np.squeeze(response.outputs))
-    open_loop = loops.loop_transfer(plant, controller, **signals)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        control.bode_plot(open_loop, omega=explorer.omega, ax=np.array([[fig.add_subplot(2, 2, 2)],
-                                                                         [fig.add_subplot(2, 2, 4)]]))
+def _png(fig):
     fig.savefig(io.BytesIO(), format="png")
     plt.close(fig)
 
+def _naive_loop(explorer, values):
+    """What a first attempt does: new figure, high-level calls, full PNG render."""
+    controller = explorer.controller(**values)
+    signals = explorer._signals
+    loop = loops.close_loop(explorer.plant, controller, disturbance_input=explorer._disturbance_input,
+                            **signals)
+    fig = plt.figure(figsize=(8.2, 4.8))
+    response = control.step_response(loop.to_statespace()[0, 0], timepts=explorer.t)
+    fig.add_subplot(2, 2, 1).plot(response.time, np.squeeze(response.outputs))
+    open_loop = loops.loop_transfer(explorer.plant, controller, **signals)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        control.bode_plot(open_loop, omega=explorer.omega,
+                          ax=np.array([[fig.add_subplot(2, 2, 2)], [fig.add_subplot(2, 2, 4)]]))
+    _png(fig)
+
+def _naive_system(explorer, values):
+    system = explorer._channel(explorer.system_of_params(**values))[0]
+    fig = plt.figure(figsize=(8.6, 5.0))
+    response = control.step_response(system, timepts=explorer.t)
+    fig.add_subplot(2, 2, 1).plot(response.time, np.squeeze(response.outputs))
+    poles = system.poles()
+    fig.add_subplot(2, 2, 3).plot(poles.real, poles.imag, "x")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        control.bode_plot(system, omega=explorer.omega,
+                          ax=np.array([[fig.add_subplot(2, 2, 2)], [fig.add_subplot(2, 2, 4)]]))
+    _png(fig)
+
+def _naive_curves(explorer, values):
+    frame = widgets.Frame.coerce(explorer.compute(**values))
+    fig = plt.figure(figsize=explorer.figure.get_size_inches())
+    for index, panel in enumerate(explorer.panels):
+        ax = fig.add_subplot(len(explorer.panels), 1, index + 1)
+        for curve in panel.curves:
+            x, y = frame.curves[curve.key]
+            ax.plot(x, y)
+    _png(fig)
+
+NAIVE = {widgets.LoopExplorer: _naive_loop, widgets.SystemExplorer: _naive_system,
+         widgets.CurveExplorer: _naive_curves}
+NAIVE_TEXT = {widgets.LoopExplorer: "step_response + bode_plot", widgets.SystemExplorer:
+              "step_response + bode_plot + poles", widgets.CurveExplorer: "compute + plot"}
+
 def _same_on_canvas(explorer):
-    """The same explorer with the ipympl canvas renderer."""
+    """The same loop explorer with the ipympl canvas renderer (None for other kinds)."""
+    if not isinstance(explorer, widgets.LoopExplorer):
+        return None
     (y_label, y_unit), (u_label, u_unit) = explorer._labels["y"], explorer._labels["u"]
     return widgets.loop_explorer(
         explorer.plant, explorer.controller, explorer.params, renderer="canvas",
@@ -85,26 +116,28 @@ def _same_on_canvas(explorer):
         effort_label=u_label, effort_unit=u_unit, **explorer._signals)
 
 def _measure_all():
-    explorers = [o for o in gc.get_objects() if isinstance(o, widgets.LoopExplorer)]
+    explorers = [o for o in gc.get_objects() if isinstance(o, widgets.SliderExplorer)]
     for index, explorer in enumerate(explorers):
-        title = explorer.title or f"explorer {index + 1}"
+        kind = type(explorer)
+        title = explorer.title or f"{kind.__name__} {index + 1}"
         fast = _time_updates(explorer, lambda name, value: explorer.set(**{name: value}), STEPS)
 
         def naive(name, value, explorer=explorer):
-            values = dict(explorer.values, **{name: value})
-            _naive_frame(explorer, values)
+            NAIVE[kind](explorer, dict(explorer.values, **{name: value}))
         slow = _time_updates(explorer, naive, SLOW_STEPS)
 
         canvas = _same_on_canvas(explorer)
-        def full_redraw(name, value, canvas=canvas):
-            canvas.set(**{name: value})
-            canvas.figure.canvas.draw()          # the draw ipympl would defer, done now
-            canvas.figure.canvas.get_diff_image()
-        redraw = _time_updates(canvas, full_redraw, SLOW_STEPS)
-        print(json.dumps({"explorer": title, "updates": len(fast),
+        redraw = None
+        if canvas is not None:
+            def full_redraw(name, value, canvas=canvas):
+                canvas.set(**{name: value})
+                canvas.figure.canvas.draw()          # the draw ipympl would defer, done now
+                canvas.figure.canvas.get_diff_image()
+            redraw = statistics.median(_time_updates(canvas, full_redraw, SLOW_STEPS))
+        print(json.dumps({"explorer": title, "kind": kind.__name__, "updates": len(fast),
                           "median": statistics.median(fast), "p90": float(np.percentile(fast, 90)),
-                          "canvas_median": statistics.median(redraw),
-                          "naive_median": statistics.median(slow), "naive_p90": float(np.percentile(slow, 90))}))
+                          "canvas_median": redraw, "naive": NAIVE_TEXT[kind],
+                          "naive_median": statistics.median(slow)}))
 
 STEPS, SLOW_STEPS = {steps}, {slow_steps}
 _measure_all()
@@ -140,21 +173,24 @@ def main(paths: list[str]) -> int:
         rows += [(source.name, m) for m in measured]
 
     print("\nExplorer updates (ms per slider move; compute + redraw, PNG included)")
-    header = f"{'lab':<24} {'explorer':<46} {'n':>3} {'median':>7} {'p90':>7} {'canvas':>7} {'naive':>7} {'ratio':>6}"
+    header = (f"{'lab':<22} {'explorer':<40} {'kind':<15} {'n':>3} {'median':>7} {'p90':>7} "
+              f"{'canvas':>7} {'naive':>7} {'ratio':>6}")
     print(header)
     print("-" * len(header))
     for lab, m in rows:
         ratio = m["naive_median"] / m["median"]
-        print(f"{lab:<24} {m['explorer'][:46]:<46} {m['updates']:>3} {1e3 * m['median']:>7.1f} "
-              f"{1e3 * m['p90']:>7.1f} {1e3 * m['canvas_median']:>7.1f} {1e3 * m['naive_median']:>7.1f} "
-              f"{ratio:>5.1f}x")
-    print("median/p90: the explorers as shipped (cached background, image widget); canvas: the same "
-          "explorer on an ipympl canvas, whole figure redrawn; naive: new figure + step_response + "
-          "bode_plot + PNG per move; ratio = naive / median.")
+        canvas = "—" if m["canvas_median"] is None else f"{1e3 * m['canvas_median']:.1f}"
+        print(f"{lab:<22} {m['explorer'][:40]:<40} {m['kind']:<15} {m['updates']:>3} "
+              f"{1e3 * m['median']:>7.1f} {1e3 * m['p90']:>7.1f} {canvas:>7} "
+              f"{1e3 * m['naive_median']:>7.1f} {ratio:>5.1f}x")
+    print("median/p90: the explorers as shipped (cached background, image widget). canvas: the same loop "
+          "explorer on an ipympl canvas, whole figure redrawn. naive: a new figure per move with the "
+          "high-level calls (loop: step_response + bode_plot; system: + poles; curves: compute + plot) "
+          "and a PNG. ratio = naive / median. Targets: median <= 30 ms and ratio >= 8.")
     print("\nLab execution, top to bottom in a fresh kernel")
     for lab, elapsed in runs:
         print(f"{lab:<24} {elapsed:6.1f} s")
-    print(f"{'all labs':<24} {sum(e for _, e in runs):6.1f} s")
+    print(f"{'all labs':<24} {sum(e for _, e in runs):6.1f} s   (targets: each < 15 s, all < 60 s)")
     return 0
 
 
