@@ -197,8 +197,9 @@ def frequency_response(A, B, C, D, omega) -> np.ndarray:
 def format_poles(poles, digits: int = 3) -> str:
     """Poles as text a student reads: real ones as numbers, complex pairs as ``a ± bj``.
 
-    Values are rounded to ``digits`` significant digits, and a negative zero
-    prints as 0, so the text is the same on every machine.
+    Values are rounded to ``digits`` significant digits, and parts smaller
+    than 1e-9 of the largest pole (solver noise) and negative zeros print as
+    0, so the text is the same on every machine.
 
     Parameters
     ----------
@@ -212,14 +213,17 @@ def format_poles(poles, digits: int = 3) -> str:
     str
         For example ``"-0.8 ± 0.4j"`` or ``"-1, -1"``; ``"none"`` for no poles.
     """
+    poles = np.atleast_1d(np.asarray(poles, dtype=complex))
+    # Parts below this are rounding noise of an eigenvalue solver (a pole at 0 computed as 1e-17).
+    noise = 1e-9 * max(1.0, float(np.max(np.abs(poles)))) if poles.size else 0.0
+
     def number(value: float) -> str:
         text = f"{value:.{digits}g}"
-        return "0" if float(text) == 0.0 else text
+        return "0" if abs(value) < noise or float(text) == 0.0 else text
 
-    poles = np.atleast_1d(np.asarray(poles, dtype=complex))
     shown = []
     for pole in sorted(poles, key=lambda p: (-round(p.real, 9), -p.imag)):
-        if abs(pole.imag) <= 1e-9 * max(1.0, abs(pole)):
+        if abs(pole.imag) <= noise:
             shown.append(number(pole.real))
         elif pole.imag > 0:
             shown.append(f"{number(pole.real)} ± {number(pole.imag)}j")

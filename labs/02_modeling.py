@@ -142,10 +142,13 @@ plt.show()
 #   + \left.\frac{\partial f}{\partial u_2}\right|_{\bar u_1, \bar u_2}(u_2 - \bar u_2).$$
 #
 # The valve's flow depends on the spool opening $z$ *and* on the pressure drop: $Q = z K \sqrt{\Delta p}$.
-# Its two partial derivatives are the **valve coefficients** of the hydraulic model in section 4: the flow
-# gain $k_q = \partial Q / \partial z = K\sqrt{\Delta\bar p}$ and the flow–pressure coefficient
-# $\partial Q / \partial \Delta p = \bar z K / (2\sqrt{\Delta\bar p})$. Below, both derivatives by formula
-# and by central differences, and the linear model for a small and a large move.
+# Its two partial derivatives give the **valve coefficients** of the hydraulic model in section 4: the flow
+# gain $k_q = \partial Q / \partial z = K\sqrt{\Delta\bar p}$, and from
+# $\partial Q / \partial \Delta p = \bar z K / (2\sqrt{\Delta\bar p})$ the flow–pressure coefficient. (In the
+# lumped model $k_{qp} = -\partial Q/\partial P$ is taken with respect to the *load* pressure $P$; with the
+# supply split over two orifices, $\Delta p = (P_S - P)/2$, so $k_{qp} = \bar z K / (4\sqrt{\Delta\bar p})$ —
+# half the derivative below, and of the opposite sign. Both vanish at the valve null $\bar z = 0$.) Below,
+# both derivatives by formula and by central differences, and the linear model for a small and a large move.
 
 # %%
 valve = lambda z, dp: z * K_orifice * np.sqrt(dp)
@@ -417,12 +420,12 @@ plt.show()
 # %%
 t_joint = np.linspace(0.0, 1.5, 751)
 fig, ax = plt.subplots(figsize=(7.0, 3.2))
-for G in (0.0, 2.0, 10.0):
-    joint = models.compliant_joint(G=G)
+for G_joint in (0.0, 2.0, 10.0):
+    joint = models.compliant_joint(G=G_joint)
     response = control.forced_response(joint, timepts=t_joint, inputs=np.ones_like(t_joint))
     deflection = response.outputs[0] - response.outputs[1]
-    ax.plot(t_joint, 1e3 * deflection, label=f"G = {G:g}")
-    print(f"G = {G:4.1f}: poles {analysis.format_poles(joint.poles().round(6))}")   # round: the pole at 0
+    ax.plot(t_joint, 1e3 * deflection, label=f"G = {G_joint:g}")
+    print(f"G = {G_joint:4.1f}: poles {analysis.format_poles(joint.poles())}")
 plots.time_axes(ax, "deflection q − θ", "mrad", "Joint with elasticity: torque step u = 1")
 ax.legend()
 plt.show()
@@ -644,7 +647,7 @@ voltage_sum = control.summing_junction(inputs=["u", "-e_b"], output="v_L", name=
 torque_sum = control.summing_junction(inputs=["tau_m", "-M_L"], output="tau", name="torque_sum")
 motor_blocks = control.interconnect(
     [armature, torque_constant, rotor, back_emf, voltage_sum, torque_sum],
-    inputs=["u", "M_L"], outputs=["omega", "i"], name="motor_blocks")
+    inputs=["u", "M_L"], outputs=["omega"], name="motor_blocks")
 # END SOLUTION
 print(f"motor_blocks: inputs {motor_blocks.input_labels}, outputs {motor_blocks.output_labels}")
 
@@ -655,12 +658,17 @@ lab02.task1(motor_blocks)
 # ### Task 2 — transfer function and state-space model
 #
 # Write the transfer function $\omega(s)/u(s)$ of section 4.2 with the task's values as `G` (`control.tf`), and
-# the state-space model as `motor_ss` (`models.dc_motor` with the task's values, states $(i, \omega)$).
+# the state-space model as `motor_ss = control.ss(A, B, C, D)` with the matrices written out from the two
+# equations: states $(i, \omega)$ in this order, inputs $(u, M_L)$, output $\omega$. (Compare it with
+# `models.dc_motor` afterwards, not before.)
 
 # %% exercise="02.task2" tags=["exercise"]
 # BEGIN SOLUTION
 G = control.tf([TASK.psi], [TASK.L * TASK.J, TASK.J * TASK.R + TASK.B * TASK.L, TASK.B * TASK.R + TASK.psi**2])
-motor_ss = models.dc_motor(R=TASK.R, L=TASK.L, psi=TASK.psi, B=TASK.B, J=TASK.J)
+A_m = [[-TASK.R / TASK.L, -TASK.psi / TASK.L],      # L di/dt = -R i - psi omega + u
+       [TASK.psi / TASK.J, -TASK.B / TASK.J]]       # J domega/dt = psi i - B omega - M_L
+B_m = [[1.0 / TASK.L, 0.0], [0.0, -1.0 / TASK.J]]
+motor_ss = control.ss(A_m, B_m, [[0.0, 1.0]], [[0.0, 0.0]], inputs=["u", "M_L"], outputs=["omega"])
 # END SOLUTION
 print(f"G(s) has the poles {analysis.format_poles(G.poles())}; motor_ss.A = {motor_ss.A.round(3).tolist()}")
 
@@ -697,26 +705,12 @@ lab02.task3(t, omega_blocks, omega_model)
 # %% [markdown]
 # ### Task 4 — can the motor oscillate?
 #
-# The step response oscillates when the poles are a complex pair, that is when the characteristic polynomial
-# $LJ s^2 + (JR + BL)s + BR + \Psi^2$ has a negative discriminant:
-#
-# $$(JR + BL)^2 < 4\,LJ\,(BR + \Psi^2).$$
-#
-# With the task's values, $(JR + BL)^2 = 2.5\cdot 10^{-9}$ and $4LJ(BR + \Psi^2) = 6.8\cdot 10^{-11}$: the motor is
-# far from oscillating (poles $-34$ and $-4968$ 1/s). For a small $B$ the condition reads
-# $\frac{JR}{\Psi^2} < 4\frac{L}{R}$: the mechanical time constant $\tau_m = JR/\Psi^2$ must be below four
-# times the electrical one, $\tau_e = L/R$ — the current must be slow compared with the rotor, so that the
-# energy swings between the inductance and the inertia. Here $\tau_m = 31$ ms and $\tau_e = 0.2$ ms. Explore
-# which parameters move the poles off the real axis:
+# The step response oscillates when the two poles are a complex pair. With the task's values they are far apart
+# on the real axis (section 4.2): the current settles about a hundred times faster than the rotor. Which
+# parameters could bring the poles together and off the axis — and are such motors real? Explore first: the
+# readouts show the poles and the dominant damping ratio $\zeta$ ($\zeta < 1$: a complex pair).
 
 # %% tags=["nbval-ignore-output"]
-def motor_readouts(system, values):
-    R, L, psi, B, J = (values[k] for k in ("R", "L", "psi", "B", "J"))
-    discriminant = (J * R + B * L) ** 2 - 4 * L * J * (B * R + psi**2)
-    return {"oscillatory": "yes" if discriminant < 0 else "no",
-            "τ_m = JR/Ψ²": f"{J * R / psi**2 * 1e3:.3g} ms", "4 τ_e = 4L/R": f"{4 * L / R * 1e3:.3g} ms"}
-
-
 widgets.system_explorer(
     lambda R, L, psi, B, J: models.dc_motor(R=R, L=L, psi=psi, B=B, J=J),
     {"R": widgets.Param(0.05, 20.0, TASK.R, scale="log", unit="Ω"),
@@ -724,30 +718,36 @@ widgets.system_explorer(
      "psi": widgets.Param(0.005, 1.0, TASK.psi, scale="log", label="Ψ", unit="V·s/rad"),
      "B": widgets.Param(1e-6, 1e-2, TASK.B, scale="log", unit="N·m·s/rad"),
      "J": widgets.Param(1e-7, 1e-3, TASK.J, scale="log", unit="kg·m²")},
-    input="u", output="omega", omega=(1.0, 1e6), readouts=motor_readouts,
+    input="u", output="omega", omega=(1.0, 1e6),
     output_label="speed ω", output_unit="rad/s",
     title="DC motor: speed for a 1 V step — move the parameters until the poles leave the real axis",
 )
 
 # %% [markdown]
-# Write the condition as a function `is_oscillatory(R, L, psi, B, J)` that returns `True` or `False`, and give a
-# physically plausible parameter set `oscillatory_params` (a dict with the keys `R, L, psi, B, J`) whose step
-# response oscillates. Keep the values realistic: a motor with a resistance of a few ohms or less, an
-# inductance between microhenries and a henry, and so on.
+# Derive the condition from the characteristic polynomial (the denominator of section 4.2) and write it as a
+# function `is_oscillatory(R, L, psi, B, J)` that returns `True` or `False`. Then give a physically plausible
+# parameter set `oscillatory_params` (a dict with the keys `R, L, psi, B, J`) whose step response oscillates.
+# Keep the values realistic: resistances from hundredths of an ohm to tens of ohms, an inductance between
+# microhenries and a henry with $L/R$ at most 0.1 s, some friction — and a damping ratio of at least 0.05.
 
 # %% exercise="02.task4" tags=["exercise"]
 # BEGIN SOLUTION
 def is_oscillatory(R, L, psi, B, J):
+    # L J s^2 + (J R + B L) s + B R + psi^2 has complex roots when its discriminant is negative.
+    # For small B this reads J R / psi^2 < 4 L / R: the mechanical time constant tau_m below four
+    # electrical ones tau_e, so that energy swings between the inductance and the inertia.
     return (J * R + B * L) ** 2 < 4 * L * J * (B * R + psi**2)
 
 
-# A coreless (ironless-rotor) motor: the same winding with a rotor a hundred times lighter.
-oscillatory_params = {"R": 1.0, "L": 2e-4, "psi": 0.04, "B": 1e-4, "J": 5e-7}
+# A small coreless (ironless-rotor) motor: the same winding with a rotor 250 times lighter, and its
+# bearing friction smaller with it; zeta = 0.4, about 25 % overshoot. Other ways: a choke (L = 20 mH),
+# a larger, low-resistance motor (R = 0.1 ohm: tau_m ~ R falls, tau_e ~ 1/R grows), a stronger magnet.
+oscillatory_params = {"R": 1.0, "L": 2e-4, "psi": 0.04, "B": 1e-6, "J": 2e-7}
 fast_motor = models.dc_motor(**oscillatory_params)
 t4 = np.linspace(0.0, 0.004, 801)
 fig, ax = plt.subplots(figsize=(7.0, 3.0))
 ax.plot(t4 * 1e3, control.forced_response(fast_motor, timepts=t4, inputs=[np.ones_like(t4), 0 * t4]).outputs[0])
-plots.time_axes(ax, "speed ω", "rad/s", "Task 4: a light rotor, J = 5e-7 kg m²", xlabel="time t in ms")
+plots.time_axes(ax, "speed ω", "rad/s", "Task 4: a light rotor, J = 2e-7 kg m²", xlabel="time t in ms")
 plt.show()
 # END SOLUTION
 print(f"task values oscillatory: {is_oscillatory(**TASK.parameters())}; "
@@ -756,12 +756,6 @@ print(f"task values oscillatory: {is_oscillatory(**TASK.parameters())}; "
 
 # %% grade={"id": "02.task4", "points": 3} tags=["check"]
 lab02.task4(is_oscillatory, oscillatory_params)
-
-# %% [markdown]
-# *Other ways to get there:* a larger inductance, $L = 20$ mH (an added choke), gives $\zeta = 0.63$; a lower
-# resistance $R = 0.1\ \Omega$ — a larger motor — too, because $\tau_m \propto R$ falls and $\tau_e \propto 1/R$
-# grows; a stronger magnet, $\Psi = 0.5$, as well. Motors with light rotors and strong magnets do ring: the speed
-# overshoots, and the current with it.
 
 # %% [markdown]
 # ## Key takeaways
@@ -776,5 +770,6 @@ lab02.task4(is_oscillatory, oscillatory_params)
 # - The DC motor is second order, $\omega/u = \Psi/(LJs^2 + (JR + BL)s + BR + \Psi^2)$; the hydraulic cylinder third
 #   order with a lightly damped resonance; the flexible joint fourth order — and its rigid approximation is good only
 #   while the joint's resonance lies far above the frequencies of interest.
-# - The DC motor oscillates when $(JR + BL)^2 < 4LJ(BR + \Psi^2)$, roughly when the mechanical time constant is
-#   below four electrical ones.
+# - Whether a second-order model oscillates is a question about its poles: complex when the discriminant of its
+#   characteristic polynomial is negative — for the DC motor a matter of how its electrical and mechanical time
+#   constants compare.

@@ -212,7 +212,7 @@ plt.show()
 #
 # with $\phi = \tan^{-1}(\sqrt{1-\zeta^2}/\zeta)$ in 17 and 18. **Corrections to the extracted slides:** in
 # entries 13 and 14 the denominator reads "$(s+a)^2 + \omega$"; it must be $(s+a)^2 + \omega^2$. In entry 16 the
-# exponent reads "$e^{-\varphi\omega_n t}$"; it is $e^{-\zeta\omega_n t}$. The check below finds both.
+# exponent reads "$e^{-\varphi\omega_n t}$"; it is $e^{-\zeta\omega_n t}$. The check below finds all three.
 #
 # **Verifying the table numerically.** $F(s)$ is the transform of $f(t)$ exactly when $f$ is the impulse response of
 # the system $F(s)$ (since $\mathcal{L}[\delta] = 1$). So we compute the impulse response of each $F(s)$ with
@@ -255,10 +255,13 @@ print("entries that do not:", [k for k, ok in agree.items() if not ok] or "none"
 
 # %%
 garbled_13 = control.impulse_response(control.tf([w], [1, 2 * a, a**2 + w]), timepts=t_table).outputs
+garbled_14 = control.impulse_response(control.tf([1, a], [1, 2 * a, a**2 + w]), timepts=t_table).outputs
 garbled_16 = wn / np.sqrt(1 - zeta**2) * np.exp(-phi * wn * t_table) * np.sin(wd * t_table)
 g16 = control.impulse_response(control.tf([wn**2], [1, 2 * zeta * wn, wn**2]), timepts=t_table).outputs
 print(f"entry 13 with (s+a)^2 + w in the denominator matches e^(-at) sin(wt): "
       f"{np.max(np.abs(garbled_13 - table[13][2](t_table))) < 1e-6}")
+print(f"entry 14 with (s+a)^2 + w in the denominator matches e^(-at) cos(wt): "
+      f"{np.max(np.abs(garbled_14 - table[14][2](t_table))) < 1e-6}")
 print(f"entry 16 with e^(-phi wn t) matches the impulse response: {np.max(np.abs(garbled_16 - g16)) < 1e-6}")
 
 # %% [markdown]
@@ -322,7 +325,7 @@ t_fv = np.linspace(0.0, 12.0, 601)
 fig, axes = plt.subplots(1, 2, figsize=(9.5, 3.0))
 for ax, (name, (num, den)) in zip(axes, list(cases.items())[2:]):
     y_fv = control.step_response(control.tf(num, den), timepts=t_fv).outputs
-    ax.plot(t_fv, np.clip(y_fv, -1.0, 5.0), label="step response y(t)")
+    ax.plot(t_fv, y_fv, label="step response y(t)")   # it leaves the frame: the axes do not follow
     ax.axhline(value_theorems(num, den)[1], color="C1", linestyle="--", label="lim s→0 s Y(s)")
     ax.set_ylim(-1.5, 5.0)
     plots.time_axes(ax, "y", "", f"G = {name}")
@@ -334,7 +337,8 @@ plt.show()
 #
 # A system is characterised by its responses to typical inputs: the **impulse** $\delta(t)$ ($U = 1$), the
 # **step** $1(t)$ ($U = 1/s$) and the **ramp** $t$ ($U = 1/s^2$). Example 9 is the first-order system
-# $G(s) = \frac{k}{\tau s + 1}$, with the responses (from table entries 4, 10/12 and 15)
+# $G(s) = \frac{k}{\tau s + 1}$, with the responses (table entry 4 for the impulse; entries 2 and 4 after a
+# partial-fraction split for the step; entry 15 for the ramp)
 #
 # $$y_\delta = \frac{k}{\tau}e^{-t/\tau}, \qquad y_{1} = k\left(1 - e^{-t/\tau}\right), \qquad
 #   y_t = k\left(t - \tau + \tau e^{-t/\tau}\right).$$
@@ -514,7 +518,7 @@ plt.show()
 #
 # where the $\omega_i = 1/\tau_i$ are the **break frequencies**. Reading from the left: 20 dB ($k = 10$); from
 # $\omega_3 = 1$ the zero lifts the line by 20 dB per decade; at $\omega_2 = 10$ the first pole flattens it at
-# 40 dB (the "40" that survived in the extracted slide is this plateau); from $\omega_1 = 100$ the second pole
+# 40 dB (the "40" that survived in the extracted slide is most likely this plateau, the figure being lost); from $\omega_1 = 100$ the second pole
 # makes it fall by 20 dB per decade. `analysis.BodeFactors` holds the factors and draws the asymptotes.
 
 # %%
@@ -554,6 +558,9 @@ plt.show()
 #
 # Its step response is table entry 18. For $0 < \zeta < 1$ it overshoots by $e^{-\pi\zeta/\sqrt{1 - \zeta^2}}$ and
 # settles (2 %) after about $4/(\zeta\omega_n)$; the magnitude peaks near $\omega_n$ for $\zeta < 1/\sqrt 2$. The
+# settling rule is a bound from the envelope $e^{-\zeta\omega_n t}/\sqrt{1-\zeta^2}$ (with $\ln 50 \approx 3.9$ in
+# place of 4): the oscillation itself usually enters the 2 % band earlier, when a peak happens to fall inside
+# it. For $\zeta \ge 1$ the slow real pole $-\omega_n(\zeta - \sqrt{\zeta^2 - 1})$ sets the time instead. The
 # formulas against a simulation for $\zeta = 0.3$, $\omega_n = 2$ rad/s:
 
 # %%
@@ -572,10 +579,12 @@ print(f"poles {analysis.format_poles(G2.poles())}")
 # %% tags=["nbval-ignore-output"]
 def second_order_readouts(system, values):
     zeta, wn = values["zeta"], values["wn"]
-    if not 0 < zeta < 1:
-        return {"overshoot formula": "—", "4/(ζ ω_n)": f"{4 / (zeta * wn):.3g} s" if zeta > 0 else "—"}
+    if zeta <= 0:
+        return {"overshoot formula": "—", "settling rule": "—"}
+    if zeta >= 1:   # no overshoot; the slow real pole -wn (zeta - sqrt(zeta^2 - 1)) sets the time
+        return {"overshoot formula": "0 %", "settling rule": f"{4 / (wn * (zeta - np.sqrt(zeta**2 - 1))):.3g} s"}
     return {"overshoot formula": f"{100 * np.exp(-np.pi * zeta / np.sqrt(1 - zeta**2)):.3g} %",
-            "4/(ζ ω_n)": f"{4 / (zeta * wn):.3g} s"}
+            "settling rule": f"{4 / (zeta * wn):.3g} s"}
 
 
 widgets.system_explorer(
@@ -613,7 +622,8 @@ print(TASK)
 #
 # Write the homogeneous solution as a function `y_free(t, y0)` (the free response of $2\dot y + y = 0$ from
 # $y(0) = y_0$), then the step response `y_step` on `t = np.linspace(0, TASK.t_final, 301)` by variation of
-# constants: with $y = k(t)e^{-t/2}$, find $\dot k$, integrate it, and multiply back.
+# constants: write $y = k(t)\,y_h(t)$ with $y_h$ your homogeneous solution for $y_0 = 1$, find $\dot k$,
+# integrate it analytically, and multiply back.
 
 # %% exercise="03.task1" tags=["exercise"]
 # BEGIN SOLUTION
@@ -627,7 +637,7 @@ t = np.linspace(0.0, TASK.t_final, 301)
 k_of_t = np.exp(t / 2.0) - 1.0
 y_step = k_of_t * np.exp(-t / 2.0)              # = 1 - e^(-t/2)
 # END SOLUTION
-print(f"y(2 s) = {np.interp(2.0, t, y_step):.4f}  (1 - 1/e = {1 - np.exp(-1):.4f}), y({TASK.t_final:g} s) = {y_step[-1]:.4f}")
+print(f"y(2 s) = {np.interp(2.0, t, y_step):.4f}, y({TASK.t_final:g} s) = {y_step[-1]:.4f}")
 
 # %% grade={"id": "03.task1", "points": 2} tags=["check"]
 lab03.task1(y_free, y_step, t)
@@ -637,7 +647,8 @@ lab03.task1(y_free, y_step, t)
 #
 # Transform the ODE with $y(0) = 0$ and $U(s) = 1/s$, solve for $Y(s)$ and split it into partial fractions
 # $Y(s) = \sum_i \frac{r_i}{s - p_i}$: store the residues in `residues` and the poles in `poles` (by hand with the
-# cover-up rule, or with `scipy.signal.residue(num, den)`, which returns `(residues, poles, direct)`).
+# cover-up rule, or with `scipy.signal.residue(num, den)`, which returns `(residues, poles, direct)`; the
+# check needs only `residues` and `poles`).
 
 # %% exercise="03.task2" tags=["exercise"]
 # BEGIN SOLUTION
@@ -650,7 +661,7 @@ for r, p in zip(residues, poles):
     print(f"residue {round(float(np.real(r)), 9) + 0.0:g} at the pole s = {round(float(np.real(p)), 9) + 0.0:g}")
 
 # %% grade={"id": "03.task2", "points": 2} tags=["check"]
-lab03.task2(residues, poles, direct)
+lab03.task2(residues, poles)
 
 # %% [markdown]
 # ### Task 3 — implementation against simulation
@@ -672,7 +683,7 @@ ax_diff.plot(t, y_laplace - y_sim, color="C3")
 plots.time_axes(ax_diff, "difference", "", "back-transformed − simulated")
 plt.show()
 # END SOLUTION
-print(f"largest difference below 1e-9: {np.max(np.abs(y_laplace - y_sim)) < 1e-9}")
+print(f"formula and simulation agree to 1e-6: {np.max(np.abs(y_laplace - y_sim)) < 1e-6}")
 
 # %% grade={"id": "03.task3", "points": 2} tags=["check"]
 lab03.task3(t, y_laplace, y_sim)

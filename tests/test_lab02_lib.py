@@ -294,3 +294,37 @@ def test_reference_motor_is_far_from_oscillating():
     poles = lab02.motor_poles(**lab02.TASK.parameters())
     np.testing.assert_allclose(np.sort(poles.real), [-4967.78, -34.22], rtol=1e-4)
     assert np.all(poles.imag == 0)
+
+
+def _motor_tf(num, den):
+    return control.tf(num, den)
+
+
+@pytest.mark.parametrize("wrong, words", [
+    (lambda R, L, psi, B, J: _motor_tf([psi], [R * J, L * J + B * R, B * L + psi**2]), "L and R are swapped"),
+    (lambda R, L, psi, B, J: _motor_tf([psi], [L * J, J * R, B * R + psi**2]), "B L"),
+])
+def test_task2_names_swapped_and_missing_terms(wrong, words):
+    T = lab02.TASK
+    with pytest.raises(CheckFailed, match=words):
+        lab02.task2(wrong(T.R, T.L, T.psi, T.B, T.J), models.dc_motor(**T.parameters()))
+
+
+def test_task2_wants_the_states_in_the_order_i_omega():
+    T = lab02.TASK
+    A = [[-T.B / T.J, T.psi / T.J], [-T.psi / T.L, -T.R / T.L]]          # states (omega, i)
+    swapped = control.ss(A, [[0.0, -1.0 / T.J], [1.0 / T.L, 0.0]], [[1.0, 0.0]], [[0.0, 0.0]],
+                         inputs=["u", "M_L"], outputs=["omega"])
+    with pytest.raises(CheckFailed, match=r"states \(i, omega\)"):
+        lab02.task2(T.speed_tf(), swapped)
+
+
+@pytest.mark.parametrize("params, words", [
+    ({"R": 0.01, "L": 1.0, "psi": 10.0, "B": 0.0, "J": 1e-8}, "L/R"),                 # a 100 s armature
+    ({"R": 0.05, "L": 1e-3, "psi": 5.0, "B": 0.0, "J": 1e-6}, "damping ratio"),        # rings for ever
+])
+def test_task4_rejects_implausible_motors(params, words):
+    def condition(R, L, psi, B, J):
+        return (J * R + B * L) ** 2 < 4 * L * J * (B * R + psi**2)
+    with pytest.raises(CheckFailed, match=words):
+        lab02.task4(condition, params)

@@ -163,7 +163,7 @@ def test_task1_accepts_the_time_domain_solution(capsys):
 
 
 @pytest.mark.parametrize("free, y_step, words", [
-    (lambda t, y0: y0 * np.exp(-2.0 * t), 1 - np.exp(-T / 2), "time constant is a/b = 2 s"),
+    (lambda t, y0: y0 * np.exp(-2.0 * t), 1 - np.exp(-T / 2), "which lambda"),
     (lambda t: np.exp(-t / 2), 1 - np.exp(-T / 2), "failed"),
     (right_free, 1 - np.exp(-2 * T), "y_step"),
     (right_free, np.exp(-T / 2), "y_step"),
@@ -190,7 +190,7 @@ def test_task2_accepts_scipy_residue_and_hand_results(capsys):
 
 
 @pytest.mark.parametrize("residues, poles, words", [
-    ([1.0, -1.0], [0.0, -2.0], "poles s = 0 and s = -0.5"),
+    ([1.0, -1.0], [0.0, -2.0], "poles of G"),
     ([1.0, -0.5], [0.0, -0.5], "do not add up"),
     ([1.0], [0.0, -0.5], "same length"),
     (["one", "two"], [0.0, -0.5], "numbers"),
@@ -216,7 +216,20 @@ def test_task3_rejects_wrong_signals(y_laplace, y_sim, words):
 
 
 def test_reference_solution_solves_the_ode():
-    y = lab03.reference_solution(T, y0=1.5, step=2.0)
+    y = lab03._reference_solution(T, y0=1.5, step=2.0)
     derivative = np.gradient(y, T, edge_order=2)
     np.testing.assert_allclose(2 * derivative + y, 2.0, atol=2e-3)
     assert y[0] == pytest.approx(1.5)
+
+
+def test_task2_works_without_direct_and_task3_accepts_solve_ivp_with_tight_tolerances():
+    import scipy.integrate
+
+    lab03.task2([1.0, -1.0], [0.0, -0.5])                  # by hand, no `direct`
+    t = np.linspace(0.0, lab03.TASK.t_final, 301)
+    y_laplace = 1.0 - np.exp(-t / 2.0)
+    solution = scipy.integrate.solve_ivp(lambda _t, y: (1.0 - y) / 2.0, (0.0, t[-1]), [0.0], t_eval=t,
+                                         rtol=1e-8, atol=1e-10)
+    lab03.task3(t, y_laplace, solution.y[0])
+    default = scipy.integrate.solve_ivp(lambda _t, y: (1.0 - y) / 2.0, (0.0, t[-1]), [0.0], t_eval=t)
+    lab03.task3(t, y_laplace, default.y[0])                # default tolerances are close enough too

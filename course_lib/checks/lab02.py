@@ -53,7 +53,10 @@ class MotorTask:
 TASK = MotorTask()
 
 #: Ranges a real DC motor's parameters lie in (SI units), from micro-motors to a few kilowatts.
-PLAUSIBLE = {"R": (0.01, 100.0), "L": (1e-6, 1.0), "psi": (1e-3, 10.0), "B": (0.0, 1.0), "J": (1e-8, 10.0)}
+PLAUSIBLE = {"R": (0.01, 50.0), "L": (1e-6, 1.0), "psi": (1e-3, 10.0), "B": (0.0, 1.0), "J": (1e-8, 10.0)}
+#: Across parameters: some damping (a real motor has friction and eddy losses), and an electrical time
+#: constant L/R of at most this many seconds.
+MIN_DAMPING, MAX_ELECTRICAL_TIME_CONSTANT = 0.05, 0.1
 
 _W = np.logspace(0, 6, 31)
 
@@ -89,22 +92,28 @@ def _response(system) -> np.ndarray:
 
 
 def _diagnose(given: control.LTI) -> str:
-    """A hint naming the typical mistake whose static gain the wrong model has."""
+    """A hint naming the typical mistake whose frequency response the wrong model has."""
     R, L, psi, B, J = (TASK.R, TASK.L, TASK.psi, TASK.B, TASK.J)
-    with np.errstate(all="ignore"):
-        # Far below every pole of the motor and of its typical wrong versions: the static gain.
-        gain = complex(np.asarray(given.frequency_response([1e-6]).complex).reshape(-1)[0])
     mistakes = {
         "the back-EMF psi*omega is added to the voltage instead of subtracted (positive feedback)":
-            psi / (B * R - psi**2),
-        "the back-EMF feedback psi*omega is missing": psi / (B * R),
+            ([psi], [L * J, J * R + B * L, B * R - psi**2]),
+        "the back-EMF feedback psi*omega is missing": ([psi], [L * J, J * R + B * L, B * R]),
         "the torque constant psi appears only once: the motor torque is psi*i and the back-EMF psi*omega":
-            1.0 / (B * R + psi),
+            ([1.0], [L * J, J * R + B * L, B * R + psi]),
+        "L and R are swapped in the armature: it is 1/(L s + R)": ([psi], [R * J, L * J + B * R, B * L + psi**2]),
+        "the term B L of the s coefficient J R + B L is missing": ([psi], [L * J, J * R, B * R + psi**2]),
     }
-    for mistake, wrong_gain in mistakes.items():
-        if abs(gain - wrong_gain) <= 0.02 * abs(wrong_gain):
-            return f"it looks as if {mistake}."
+    with np.errstate(all="ignore"):
+        response = _response(given)
+        for mistake, (num, den) in mistakes.items():
+            wrong = _response(control.tf(num, den))
+            if np.all(np.isfinite(response)) and np.max(np.abs(response - wrong) / np.abs(wrong)) <= 1e-3:
+                return f"it looks as if {mistake}."
+        gain = complex(np.asarray(given.frequency_response([1e-6]).complex).reshape(-1)[0])
     expected = float(np.real(control.dcgain(TASK.speed_tf())))
+    if abs(gain - expected) <= 1e-3 * abs(expected):
+        return ("its static gain is right but its dynamics are not: compare the coefficients of the "
+                "denominator with L J, J R + B L and B R + psi^2.")
     return (f"its static gain is {abs(gain):.4g} rad/(V s), the motor's {expected:.4g}. Check each block: "
             "armature 1/(L s + R) from u - psi*omega to i, torque psi*i, rotor 1/(J s + B) from the torque "
             "to omega, and the task's values.")
@@ -153,6 +162,10 @@ def task2(G, motor) -> None:
                       f"{type(motor).__name__}.")
         _require_motor(check, G, "G")
         _require_motor(check, motor, "motor")
+        reference = models.dc_motor(**TASK.parameters())
+        check.require(motor.nstates == 2 and np.allclose(motor.A, reference.A, rtol=1e-9),
+                      "motor has the right behaviour but not the states (i, omega) in this order: row 1 is "
+                      "L di/dt = -R i - psi omega + u, row 2 is J domega/dt = psi i - B omega - M_L.")
         gain = float(np.real(control.dcgain(TASK.speed_tf())))
         check.passed(f"G(s) and the state-space model are the same motor; static gain "
                      f"psi/(B R + psi^2) = {gain:.4g} rad/(V s).")
@@ -255,11 +268,16 @@ def task4(is_oscillatory, params) -> None:
             check.require(low <= values[name] <= high and (values[name] > 0 or name == "B"),
                           f"{name} = {values[name]:.3g} {unit} is outside what real DC motors have "
                           f"({low:g} to {high:g} {unit}).")
+        check.require(values["L"] / values["R"] <= MAX_ELECTRICAL_TIME_CONSTANT,
+                      f"L/R = {values['L'] / values['R']:.3g} s: an armature that slow is not a real motor "
+                      f"(at most {MAX_ELECTRICAL_TIME_CONSTANT:g} s).")
         poles = motor_poles(**values)
         check.require(_oscillatory(values),
                       f"with these parameters the poles {analysis.format_poles(poles)} are real: the response "
                       "does not oscillate. Make the electrical time constant L/R larger than about a quarter "
                       "of the mechanical one J R/psi^2 (more L or psi, less J or R).")
         zeta = float(-poles[0].real / abs(poles[0]))
+        check.require(zeta >= MIN_DAMPING, f"the damping ratio is {zeta:.3f}: a motor that barely damps its "
+                      f"ringing is not plausible (at least {MIN_DAMPING:g}); keep some friction and resistance.")
         check.passed(f"the condition holds for all {len(_sample_motors())} test motors, and your motor has "
                      f"poles {analysis.format_poles(poles)} 1/s (damping ratio {zeta:.2f}).")

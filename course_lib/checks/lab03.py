@@ -15,7 +15,7 @@ import numpy as np
 
 from . import Check, CheckFailed, as_signal
 
-__all__ = ["FirstOrderTask", "TASK", "reference_solution", "task1", "task2", "task3"]
+__all__ = ["FirstOrderTask", "TASK", "task1", "task2", "task3"]
 
 
 @dataclass(frozen=True)
@@ -37,17 +37,19 @@ class FirstOrderTask:
         """``G(s) = Y(s)/U(s) = 1 / (a s + b)``."""
         return control.tf([1.0], [self.a, self.b])
 
-    def Y(self, s):
-        """Laplace transform of the response: ``Y(s) = (step/s + a y0) / (a s + b)``."""
-        s = np.asarray(s, dtype=complex)
-        return (self.step / s + self.a * self.y0) / (self.a * s + self.b)
 
 
 #: The hands-on values every check of lab 03 uses.
 TASK = FirstOrderTask()
 
 
-def reference_solution(t, y0: float | None = None, step: float | None = None) -> np.ndarray:
+def _laplace_of_response(s):
+    """``Y(s) = (step/s + a y0) / (a s + b)``, the transform of the task's response."""
+    s = np.asarray(s, dtype=complex)
+    return (TASK.step / s + TASK.a * TASK.y0) / (TASK.a * s + TASK.b)
+
+
+def _reference_solution(t, y0: float | None = None, step: float | None = None) -> np.ndarray:
     """``y(t) = y0 e^(-t/tau) + (step/b) (1 - e^(-t/tau))``, the solution of the task's ODE."""
     t = np.asarray(t, dtype=float)
     y0 = TASK.y0 if y0 is None else y0
@@ -86,8 +88,8 @@ def _compare(check: Check, t, given, expected, name: str, tolerance: float, hint
     error = np.abs(given - expected)
     worst = int(np.argmax(error))
     check.require(error[worst] <= tolerance,
-                  f"{name} at t = {t[worst]:.3g} s is {given[worst]:.4g}, the solution is "
-                  f"{expected[worst]:.4g}. {hint}")
+                  f"{name} at t = {t[worst]:.3g} s is {given[worst]:.6g}, the solution is "
+                  f"{expected[worst]:.6g}: off by {error[worst]:.1e}, more than the {tolerance:.0e} allowed. {hint}")
     return float(error[worst])
 
 
@@ -112,13 +114,14 @@ def task1(y_free, y_step, t) -> None:
             try:
                 free = np.asarray(y_free(t, y0), dtype=float)
             except (TypeError, ValueError) as error:
-                raise CheckFailed(f"y_free(t, {y0:g}) failed: {error}") from None
-            _compare(check, t, free, reference_solution(t, y0=y0, step=0.0), f"y_free(t, {y0:g})", 1e-6,
-                     f"The homogeneous ODE a y' + b y = 0 gives y = y0 e^(-(b/a) t): the time constant is "
-                     f"a/b = {TASK.tau:g} s.")
-        _compare(check, t, y_step, reference_solution(t), "y_step", 1e-6,
-                 "With k(t) from k' = e^(t/tau) u(t)/a, y = k(t) e^(-t/tau); for the unit step the forced "
-                 "part settles at u/b.")
+                raise CheckFailed(f"y_free(t, {y0:g}) failed: {error}. t is an array: use numpy "
+                                  "functions such as np.exp, not math.exp.") from None
+            _compare(check, t, free, _reference_solution(t, y0=y0, step=0.0), f"y_free(t, {y0:g})", 1e-6,
+                     "Try y = C e^(lambda t) in the homogeneous ODE: which lambda makes a y' + b y vanish, "
+                     "and which C gives y(0) = y0?")
+        _compare(check, t, y_step, _reference_solution(t), "y_step", 1e-3,
+                 "Put y = k(t) y_h(t) into the ODE: the terms with k cancel and leave k' = u / (a y_h); "
+                 "integrate that with k(0) = y(0), analytically if you can.")
         check.passed(f"y(t) = 1 - e^(-t/{TASK.tau:g}): free dynamics e^(-t/{TASK.tau:g}) plus the forced "
                      f"response, which settles at {TASK.step / TASK.b:g}.")
 
@@ -150,11 +153,11 @@ def task2(residues, poles, direct=0.0) -> None:
         expected_poles = np.array([0.0, -TASK.b / TASK.a])
         check.require(
             poles.size == 2 and np.allclose(np.sort_complex(poles), np.sort_complex(expected_poles), atol=1e-9),
-            f"Y(s) = U(s) G(s) with U(s) = 1/s (unit step) and G(s) = 1/({TASK.a:g} s + {TASK.b:g}) has the "
-            f"poles s = 0 and s = -{TASK.b / TASK.a:g}; you gave {np.round(poles, 6).tolist()}.")
+            "Y(s) = U(s) G(s) has the poles of G(s) and those of the step's transform U(s); you gave "
+            f"{[_number(p.real) if abs(p.imag) < 1e-12 else str(np.round(p, 6)) for p in poles]}.")
         s = np.array([0.3 + 1.0j, 2.0, -1.0 + 0.5j, 5.0j, -3.0])
         given = np.sum(residues[None, :] / (s[:, None] - poles[None, :]), axis=1) + constant
-        check.require(np.allclose(given, TASK.Y(s), rtol=1e-8, atol=1e-12),
+        check.require(np.allclose(given, _laplace_of_response(s), rtol=1e-8, atol=1e-12),
                       "the partial fractions do not add up to Y(s) = 1/(s (2 s + 1)): compute each residue as "
                       "lim (s - p) Y(s) for s -> p (cover-up rule), or use scipy.signal.residue.")
         pairs = sorted(zip(residues, poles), key=lambda pair: -pair[1].real)
@@ -177,10 +180,11 @@ def task3(t, y_laplace, y_sim) -> None:
     """
     with Check("Task 3 (implementation against simulation)") as check:
         t = _time(t)
-        expected = reference_solution(t)
+        expected = _reference_solution(t)
         _compare(check, t, y_laplace, expected, "y_laplace", 1e-6,
                  "y(t) is the sum of residue * e^(pole t) over the partial fractions of task 2.")
-        _compare(check, t, y_sim, expected, "y_sim", 1e-4,
-                 f"Simulate G(s) = 1/({TASK.a:g} s + {TASK.b:g}) with a unit step on the same time points.")
+        _compare(check, t, y_sim, expected, "y_sim", 1e-3,
+                 f"Simulate G(s) = 1/({TASK.a:g} s + {TASK.b:g}) with a unit step on the same time points; with "
+                 "scipy's solve_ivp, tighten rtol and atol (e.g. 1e-8), or use control.step_response.")
         difference = float(np.max(np.abs(as_signal("y_laplace", y_laplace) - as_signal("y_sim", y_sim))))
         check.passed(f"the formula and the simulation agree {_agreement(difference)}.")
