@@ -34,7 +34,7 @@ from course_lib.grading.solutions import SolutionMarkerError, find_solution_regi
 
 REPO = Path(__file__).resolve().parents[1]
 LAB = Path(__file__).parent / "fixtures" / "grading" / "99_grading_fixture.ipynb"
-REAL_LAB = REPO / "labs" / "01_introduction.ipynb"
+REAL_LABS = sorted((REPO / "labs").glob("[0-9][0-9]_*.ipynb"))
 IDS = ["99.task1", "99.task2", "99.task3"]
 CELL_TIMEOUT = 3  # seconds; every cell of the fixture takes milliseconds
 
@@ -472,18 +472,17 @@ def process_alive(pid: int, wait: float = 3.0) -> bool:
 
 # -- the real lab ----------------------------------------------------------------------------------
 
-@pytest.mark.skipif(not REAL_LAB.exists(), reason=f"{REAL_LAB.relative_to(REPO)} does not exist yet")
-class TestRealLab:
-    def test_the_instructors_notebook_scores_full_marks_and_its_release_zero(self, tmp_path):
-        released = release_labs([REAL_LAB], tmp_path / "release")[0]
-        assert released.removed_lines
-        lab = load_lab(REAL_LAB)
-        process = course_lab("grade", REAL_LAB, REAL_LAB, tmp_path / "release" / REAL_LAB.name,
-                             "--out", "grades.csv", "--jobs", 2, cwd=tmp_path, timeout=600)
-        rows = list(csv.reader((tmp_path / "grades.csv").open(encoding="utf-8")))
-        full = f"{lab.max_points:g}"
-        assert process.returncode == 0, process.stderr
-        assert rows[0] == ["submission", *lab.grade_ids, "total", "max", "status"]
-        assert rows[1][-3:] == [full, full, "ok"]
-        assert rows[2][-3:] == ["0", full, "ok"]
-        assert os.path.getsize(tmp_path / "release" / REAL_LAB.name) > 0
+@pytest.mark.parametrize("real_lab", REAL_LABS, ids=[lab.stem for lab in REAL_LABS])
+def test_each_instructors_lab_scores_full_marks_and_its_release_zero(tmp_path, real_lab):
+    released = release_labs([real_lab], tmp_path / "release")[0]
+    assert released.removed_lines
+    lab = load_lab(real_lab)
+    process = course_lab("grade", real_lab, real_lab, tmp_path / "release" / real_lab.name,
+                         "--out", "grades.csv", "--jobs", 2, cwd=tmp_path, timeout=600)
+    rows = list(csv.reader((tmp_path / "grades.csv").open(encoding="utf-8")))
+    full = f"{lab.max_points:g}"
+    assert process.returncode == 0, process.stderr
+    assert rows[0] == ["submission", *lab.grade_ids, "total", "max", "status"]
+    assert rows[1][-3:] == [full, full, "ok"]
+    assert rows[2][-3:] == ["0", full, "ok"]
+    assert os.path.getsize(tmp_path / "release" / real_lab.name) > 0
