@@ -68,7 +68,8 @@ plots.use_course_style()
 #
 # **Transfer blocks.** Each element of a loop becomes a block with an input and an output signal. In
 # general a block is a nonlinear equation, possibly with a time delay; in the linear case it is an ODE,
-# and the controller of the lecture, $u = c_k e^{(k)} + \dots + c_0 e + c_i \int e\,dt$, is one too. In
+# and the controller of the lecture, $u = c_k e^{(k)} + \dots + c_0 e + c_i \int e\,dt$, is one too (the
+# extracted slide garbles it to "$c_k e^{(k)} + \dots + c_i\int e^k dt$"; the integral acts on $e$). In
 # python-control a block is a system with **named signals**, and blocks are wired by those names — the
 # Simulink way, which section 5 uses for the DC motor. Here: an actuator lag $1/(0.05 s + 1)$, a transport
 # delay of 0.1 s (as a Padé approximation, since a pure delay is not a rational transfer function) and an
@@ -258,7 +259,9 @@ plt.show()
 #
 # $$\dot x = \begin{pmatrix} x_2 \\ -\omega_0^2 \sin x_1 + u \end{pmatrix} = f(x, u),
 #   \qquad A = \begin{pmatrix} 0 & 1 \\ -\omega_0^2\cos x_{1} & 0 \end{pmatrix}_{x_o},\qquad
-#   B = \begin{pmatrix} 0 \\ 1 \end{pmatrix}.$$
+#   B = \begin{pmatrix} 0 \\ 1 \end{pmatrix}$$
+#
+# (the Jacobians are lost from the extracted slide; these follow from $f$).
 #
 # With zero input, $u_o = 0$, the equilibria are $\sin x_1 = 0$, $x_2 = 0$: hanging, $x_o = (0, 0)$, and
 # upright, $x_o = (\pi, 0)$. A constant torque $u_o$ holds the pendulum at $\sin x_1 = u_o/\omega_0^2$. We compute
@@ -454,10 +457,13 @@ print(f"with G = 0 the poles are those of models.flexible_joint: {same}")
 # hands-on session 2 (`models.dc_motor()` defaults to them):
 
 # %%
-motor = models.dc_motor(R=1.0, L=2e-4, psi=0.04, B=1e-4, J=5e-5)
-current_model = models.dc_motor(R=1.0, L=2e-4, psi=0.04, B=1e-4, J=5e-5, output="current")
-print(f"poles {analysis.format_poles(motor.poles())} 1/s; electrical time constant L/R = "
-      f"{2e-4 / 1.0 * 1e3:.1f} ms, mechanical J R / psi^2 = {5e-5 * 1.0 / 0.04**2 * 1e3:.1f} ms")
+R_m, L_m, psi_m, B_m, J_m = 1.0, 2e-4, 0.04, 1e-4, 5e-5       # the values of hands-on session 2
+motor = models.dc_motor(R=R_m, L=L_m, psi=psi_m, B=B_m, J=J_m)
+current_model = models.dc_motor(R=R_m, L=L_m, psi=psi_m, B=B_m, J=J_m, output="current")
+slow, fast = sorted(-motor.poles().real)
+print(f"poles {analysis.format_poles(motor.poles())} 1/s: time constants {1e3 / slow:.1f} ms and "
+      f"{1e3 / fast:.3f} ms; electrical L/R = {L_m / R_m * 1e3:.1f} ms, mechanical J R / psi^2 = "
+      f"{J_m * R_m / psi_m**2 * 1e3:.1f} ms")
 t_motor = np.linspace(0.0, 0.2, 2001)
 volts = [np.ones_like(t_motor), np.zeros_like(t_motor)]          # u = 1 V, M_L = 0
 speed = control.forced_response(motor, timepts=t_motor, inputs=volts).outputs[0]
@@ -470,7 +476,8 @@ plots.time_axes(ax_i, "current i", "A", "the current peaks, then the back-EMF li
 plt.show()
 
 # %% [markdown]
-# The two time constants differ by a factor of 150: the current rises within a fraction of a millisecond to
+# The two poles lie a factor of about 150 apart (the ratio of $JR/\Psi^2$ to $L/R$ is 156, of the poles 145):
+# the current rises within a fraction of a millisecond to
 # nearly $u/R = 1$ A, and falls as the rotor speeds up and the back-EMF $\Psi\omega$ opposes the voltage. The
 # speed settles at $\Psi / (BR + \Psi^2) = 23.5$ rad/s per volt.
 #
@@ -521,7 +528,9 @@ print(f"poles {analysis.format_poles(cylinder.poles())} 1/s: an integrator and t
 # We simulate the nonlinear model (orifices and continuity, `models.hydraulic_cylinder_nonlinear`, with the
 # chamber volumes held at mid-stroke) and the linear one for a valve step to 20 % opening. Without load the
 # two agree; lifting a load $F_L = 5$ kN moves the working point: the pressure drop across the orifices is
-# smaller, the flow too, and the linear model made at the null overestimates the speed.
+# smaller, the flow too, and the linear model made at the null overestimates the speed. (Part of the gap is
+# only that the lumped linear model of the slides has no load input at all; the rest is the orifice's square
+# root, which the linearization at the null cannot see.)
 
 # %%
 cylinder_nl = models.hydraulic_cylinder_nonlinear()
