@@ -1,0 +1,88 @@
+"""Every explorer of every lab, in the lab's own kernel, with every control moved as a student would.
+
+Each lab runs top to bottom in a fresh kernel; then, in that kernel, every
+explorer it built has each slider moved to its ends, to points between and to
+random values, and all sliders together to random combinations. Nothing may
+raise, warn or print, and every move that changes a value must change the
+picture the student sees.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import jupytext
+import nbclient
+import nbformat
+import pytest
+
+LABS = Path(__file__).resolve().parents[1] / "labs"
+SOURCES = sorted(p for p in LABS.rglob("[0-9][0-9]_*.py") if ".ipynb_checkpoints" not in p.parts)
+
+PROBE = r'''
+import contextlib, gc, io, json, warnings
+import numpy as np
+from course_lib import widgets
+
+def _positions(slider, rng):
+    if hasattr(slider, "base"):
+        low, high = slider.min, slider.max
+        exponents = list(np.linspace(low, high, 5)) + list(rng.uniform(low, high, 3))
+        return [slider.base ** e for e in exponents]
+    return list(np.linspace(slider.min, slider.max, 5)) + list(rng.uniform(slider.min, slider.max, 3))
+
+def _drive(explorer, rng):
+    report = {"title": explorer.title or type(explorer).__name__, "moves": 0, "unchanged": [], "problems": []}
+    def move(values):
+        before = explorer._live.widget.value
+        moved = any(not np.isclose(explorer.sliders[n].value, v) for n, v in values.items())
+        out, err = io.StringIO(), io.StringIO()
+        try:
+            with warnings.catch_warnings(), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+                warnings.simplefilter("error")
+                explorer.set(**values)
+        except Exception as error:                       # reported, not raised: the test lists all
+            report["problems"].append(f"{values}: {type(error).__name__}: {error}")
+            return
+        if out.getvalue() or err.getvalue():
+            report["problems"].append(f"{values}: printed {(out.getvalue() + err.getvalue())[:200]!r}")
+        report["moves"] += 1
+        if moved and explorer._live.widget.value == before:
+            report["unchanged"].append({k: float(v) for k, v in values.items()})
+    for name, slider in explorer.sliders.items():
+        start = slider.value
+        for value in _positions(slider, rng):
+            move({name: value})
+        move({name: start})
+    for _ in range(5):
+        move({name: float(rng.choice(_positions(slider, rng))) for name, slider in explorer.sliders.items()})
+    return report
+
+_rng = np.random.default_rng(7)
+for _explorer in [o for o in gc.get_objects() if isinstance(o, widgets.SliderExplorer)]:
+    print(json.dumps(_drive(_explorer, _rng)))
+'''
+
+
+def _explorer_cells(notebook) -> int:
+    return sum(1 for cell in notebook.cells
+               if cell.cell_type == "code" and "widgets." in cell.source and "_explorer(" in cell.source)
+
+
+@pytest.mark.parametrize("source", SOURCES, ids=[s.stem for s in SOURCES])
+def test_every_control_of_every_explorer_works(source):
+    notebook = jupytext.read(source)
+    expected = _explorer_cells(notebook)
+    probe = nbformat.v4.new_code_cell(PROBE)
+    notebook.cells.append(probe)
+    nbclient.NotebookClient(notebook, timeout=300, kernel_name="python3",
+                            resources={"metadata": {"path": str(source.parent)}}).execute()
+    text = "".join(o.get("text", "") for o in probe.outputs if o.output_type == "stream")
+    reports = [json.loads(line) for line in text.splitlines() if line.startswith("{")]
+    assert len(reports) == expected, f"{expected} explorer cells, {len(reports)} explorers found"
+    for report in reports:
+        assert not report["problems"], f"{report['title']}: {report['problems'][:5]}"
+        assert report["moves"] > 0
+        assert not report["unchanged"], f"{report['title']}: moves that left the picture as it was: " \
+                                         f"{report['unchanged'][:5]}"
