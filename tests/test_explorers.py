@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from course_lib import analysis, models, sim, widgets
+from sweeps import sweep_every_slider
 
 
 def second_order_readouts(system, values):
@@ -118,36 +119,21 @@ def rc_circuit():
         columns=3, figsize=(10.0, 3.2))
 
 
-def positions(slider, count=5):
-    """The slider's ends and points between, in its own units."""
-    if hasattr(slider, "base"):
-        return slider.base ** np.linspace(slider.min, slider.max, count)
-    return np.linspace(slider.min, slider.max, count)
-
-
 def plotted(explorer):
     lines = ([explorer.line_y, explorer.line_mag, explorer.line_phase, explorer.line_poles]
              if isinstance(explorer, widgets.SystemExplorer) else list(explorer.lines.values()))
     return [np.asarray(line.get_ydata(), dtype=float).copy() for line in lines]
 
 
+def finite_limits(explorer, _name):
+    for ax in explorer.figure.axes:
+        low, high = ax.get_ylim()
+        assert np.isfinite(low) and np.isfinite(high) and low < high
+
+
 @pytest.mark.parametrize("make", [second_order, dc_motor, flexible_joint, pendulum, frequency_panels, rc_circuit])
 def test_every_slider_position_updates_the_plots_without_errors(make, capsys):
-    explorer = make()
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        for name, slider in explorer.sliders.items():
-            for value in positions(slider):
-                moved = not np.isclose(slider.value, value)
-                before = plotted(explorer)
-                explorer.set(**{name: value})
-                after = plotted(explorer)
-                if moved:
-                    assert any(a.shape != b.shape or not np.array_equal(a, b, equal_nan=True)
-                               for a, b in zip(before, after)), f"moving {name} to {value:g} changed no plot"
-                for ax in explorer.figure.axes:
-                    low, high = ax.get_ylim()
-                    assert np.isfinite(low) and np.isfinite(high) and low < high
+    sweep_every_slider(make(), plotted, finite_limits)
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err == ""
 

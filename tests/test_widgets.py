@@ -1,11 +1,11 @@
 """The loop explorer, driven the way a student drives it: every slider, to its ends and between."""
 
-import warnings
 
 import numpy as np
 import pytest
 
 from course_lib import design, models, widgets
+from sweeps import sweep_every_slider
 
 
 def cruise_explorer(**overrides):
@@ -32,31 +32,16 @@ def plotted(explorer):
             (explorer.line_y, explorer.line_u, explorer.line_mag, explorer.line_phase)]
 
 
-def positions(slider, count=5):
-    """The slider's ends and points between, in its own units."""
-    if hasattr(slider, "base"):
-        return slider.base ** np.linspace(slider.min, slider.max, count)
-    return np.linspace(slider.min, slider.max, count)
+def clipped_and_matching_readout(explorer, name):
+    assert explorer.readout.values[name] == pytest.approx(explorer.sliders[name].value)
+    y_low, y_high = explorer.ax_y.get_ylim()
+    y = explorer.line_y.get_ydata()
+    assert np.all((y[np.isfinite(y)] >= y_low) & (y[np.isfinite(y)] <= y_high)), "unclipped output"
 
 
 @pytest.mark.parametrize("make", [cruise_explorer, motor_explorer])
 def test_every_slider_position_updates_the_plots_without_errors(make, capsys):
-    explorer = make()
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        for name, slider in explorer.sliders.items():
-            for value in positions(slider):
-                moved = not np.isclose(slider.value, value)
-                before = plotted(explorer)
-                explorer.set(**{name: value})
-                after = plotted(explorer)
-                assert explorer.readout.values[name] == pytest.approx(slider.value)
-                if moved:
-                    assert any(not np.array_equal(a, b, equal_nan=True) for a, b in zip(before, after)), \
-                        f"moving {name} to {value:g} left every plot as it was"
-                y_low, y_high = explorer.ax_y.get_ylim()
-                y = explorer.line_y.get_ydata()
-                assert np.all((y[np.isfinite(y)] >= y_low) & (y[np.isfinite(y)] <= y_high)), "unclipped output"
+    sweep_every_slider(make(), plotted, clipped_and_matching_readout)
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err == ""
 
