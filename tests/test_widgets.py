@@ -1,6 +1,5 @@
 """The loop explorer, driven the way a student drives it: every slider, to its ends and between."""
 
-
 import numpy as np
 import pytest
 
