@@ -486,3 +486,8 @@ def test_each_instructors_lab_scores_full_marks_and_its_release_zero(tmp_path, r
     assert rows[1][-3:] == [full, full, "ok"]
     assert rows[2][-3:] == ["0", full, "ok"]
     assert os.path.getsize(tmp_path / "release" / real_lab.name) > 0
+    feedback = [path.read_text(encoding="utf-8") for path in (tmp_path / "grades-feedback").glob("*.md")]
+    unanswered = [text for text in feedback if "Score: 0 /" in text]
+    assert len(unanswered) == 1
+    for grade_id in lab.grade_ids:
+        assert f"**{grade_id}**: not answered yet" in unanswered[0]

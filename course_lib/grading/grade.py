@@ -117,8 +117,20 @@ def _verdict_line(stdout: str) -> str:
     return next((line.strip() for line in stdout.splitlines() if line.strip().startswith(_VERDICT_MARKS)), "")
 
 
+def _unanswered(prepared: PreparedSubmission, record: RunRecord) -> set[str]:
+    """Exercise ids whose cell still raises the release's NotImplementedError placeholder."""
+    unanswered = set()
+    for index, role in enumerate(prepared.roles):
+        outcome = record.cells.get(index)
+        if (role.kind == "student" and role.exercise and outcome is not None and outcome.outcome == "error"
+                and outcome.ename == "NotImplementedError"):
+            unanswered.add(role.exercise)
+    return unanswered
+
+
 def _check_results(lab: Lab, prepared: PreparedSubmission, record: RunRecord, cell_timeout: float) -> list[CheckResult]:
     results = []
+    unanswered = _unanswered(prepared, record)
     for item in lab.items:
         missing = prepared.missing_exercises.get(item.grade_id)
         index = prepared.check_index(item.grade_id)
@@ -131,7 +143,9 @@ def _check_results(lab: Lab, prepared: PreparedSubmission, record: RunRecord, ce
         elif outcome.passed:
             results.append(CheckResult(item.grade_id, item.points, item.points, _verdict_line(outcome.stdout)))
         else:
-            if outcome.outcome == "timeout":
+            if item.grade_id in unanswered:
+                problem = "not answered yet: the exercise cell still raises NotImplementedError."
+            elif outcome.outcome == "timeout":
                 problem = f"the check did not finish within {cell_timeout:g} s."
             elif outcome.outcome == "error" and outcome.ename in _HINT_ERRORS:
                 problem = outcome.evalue  # the check's hint
