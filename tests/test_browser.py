@@ -159,32 +159,36 @@ def _explorer_cells(notebook: Path) -> int:
                if cell.cell_type == "code" and re.search(r"\bwidgets\.\w+_explorer\(", cell.source))
 
 
-# Press a key on the slider handle inside the page and resolve with the milliseconds until the plot
-# shows new pixels: for an image, until its new source is decoded and painted; for a canvas,
-# until its pixels differ.
-PRESS_AND_TIME = """async ([handle, plot, key]) => {
+# Arm a watch in the page: note the time the next keydown reaches the slider handle, then resolve with
+# the milliseconds from it until the plot shows new pixels (an image: its new source decoded and a frame
+# painted; a canvas: its pixels differ). The key itself is pressed by the browser's real keyboard input.
+ARM_WATCH = """([handle, plot]) => {
     const frame = () => new Promise(resolve => requestAnimationFrame(() => resolve()));
-    const pixels = () => {
-        if (plot.tagName === 'IMG') return plot.src;
-        return plot.getContext('2d').getImageData(0, 0, plot.width, plot.height).data.join(',');
-    };
+    const pixels = () => plot.tagName === 'IMG' ? plot.src
+        : plot.getContext('2d').getImageData(0, 0, plot.width, plot.height).data.join(',');
     const before = pixels();
-    const start = performance.now();
-    handle.dispatchEvent(new KeyboardEvent('keydown', {key, bubbles: true, cancelable: true}));
-    while (performance.now() - start < 10000) {
-        await frame();
-        if (pixels() !== before) {
-            if (plot.tagName === 'IMG') { await plot.decode(); await frame(); }
-            return performance.now() - start;
+    let pressed = null;
+    handle.addEventListener('keydown', () => { pressed = performance.now(); }, {once: true, capture: true});
+    window.__courseLabsWatch = (async () => {
+        const armed = performance.now();
+        while (performance.now() - armed < 10000) {
+            await frame();
+            if (pressed !== null && pixels() !== before) {
+                if (plot.tagName === 'IMG') { await plot.decode(); await frame(); }
+                return performance.now() - pressed;
+            }
         }
-    }
-    return -1;
+        return -1;
+    })();
 }"""
 
 
 def _press_and_time(slider, plot, key: str) -> float:
-    """Press ``key`` on ``slider``; seconds until the pixels of ``plot`` change."""
-    elapsed = slider.page.evaluate(PRESS_AND_TIME, [slider.element_handle(), plot.element_handle(), key])
+    """Press ``key`` on ``slider`` with the keyboard; seconds until the pixels of ``plot`` change."""
+    page = slider.page
+    page.evaluate(ARM_WATCH, [slider.element_handle(), plot.element_handle()])
+    slider.press(key)
+    elapsed = page.evaluate("() => window.__courseLabsWatch")
     if elapsed < 0:
         pytest.fail(f"the plot did not change within 10 s of pressing {key} on a slider")
     return elapsed / 1e3
