@@ -23,6 +23,7 @@ __all__ = [
     "step_metrics",
     "loop_margins",
     "frequency_response",
+    "magnitude_phase",
     "format_poles",
     "relative_degree",
     "properness",
@@ -178,7 +179,8 @@ def frequency_response(A, B, C, D, omega) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        The complex response at each frequency.
+        The complex response at each frequency; ``nan`` where ``j w`` is exactly a
+        pole (an undamped system sampled at its resonance).
     """
     A = np.atleast_2d(np.asarray(A, dtype=float))
     B = np.asarray(B, dtype=float).reshape(-1, 1)
@@ -190,8 +192,49 @@ def frequency_response(A, B, C, D, omega) -> np.ndarray:
         return np.full(omega.shape, D, dtype=complex)
     s_minus_a = 1j * omega[:, None, None] * np.eye(n) - A
     with np.errstate(all="ignore"):
-        x = np.linalg.solve(s_minus_a, np.broadcast_to(B, (omega.size, n, 1)))
+        try:
+            x = np.linalg.solve(s_minus_a, np.broadcast_to(B, (omega.size, n, 1)))
+        except np.linalg.LinAlgError:
+            # Some frequency hits a pole: solve one by one and leave those at nan.
+            x = np.full((omega.size, n, 1), np.nan, dtype=complex)
+            for k in range(omega.size):
+                try:
+                    x[k] = np.linalg.solve(s_minus_a[k], B)
+                except np.linalg.LinAlgError:
+                    pass
     return (C @ x)[:, 0, 0] + D
+
+
+def magnitude_phase(response, phase_window: tuple[float, float] = (-180.0, 180.0)) -> tuple[np.ndarray, np.ndarray]:
+    """Bode-plot data of a complex frequency response: magnitude in dB and phase in degrees.
+
+    The phase is unwrapped and shifted by whole turns so that its first finite
+    value lies in ``phase_window`` (low excluded, high included); the magnitude
+    is clipped to +-200 dB so that a zero of the response stays drawable.
+
+    Parameters
+    ----------
+    response : array_like of complex
+        The response at increasing frequencies.
+    phase_window : tuple of float, optional
+        A 360-degree window for the phase at the lowest frequency: ``(-180, 180)``
+        for a system, ``(-360, 0)`` for a loop transfer, whose phase is read
+        against -180 deg.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(magnitude_db, phase_deg)``.
+    """
+    response = np.asarray(response, dtype=complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        magnitude_db = 20.0 * np.log10(np.abs(response))
+        phase_deg = np.degrees(np.unwrap(np.angle(response)))
+    finite = np.isfinite(phase_deg)
+    if finite.any():
+        first = phase_deg[np.argmax(finite)]
+        phase_deg -= 360.0 * np.ceil((first - phase_window[1] - 1e-6) / 360.0)
+    return np.clip(magnitude_db, -200.0, 200.0), phase_deg
 
 
 def format_poles(poles, digits: int = 3) -> str:

@@ -156,3 +156,25 @@ def test_margins_and_stability():
     assert not analysis.is_stable(control.feedback(loop, 1))
     assert analysis.is_stable([-1.0, -2 + 3j, -2 - 3j])
     assert not analysis.is_stable([0.0, -1.0])
+
+
+def test_frequency_response_is_nan_exactly_at_a_pole_and_right_elsewhere():
+    A, B, C, D = [[0.0, 1.0], [-4.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]]   # 1/(s^2 + 4)
+    w = np.array([1.0, 2.0, 3.0])
+    response = analysis.frequency_response(A, B, C, D, w)
+    assert np.isnan(response[1])
+    np.testing.assert_allclose(response[[0, 2]], 1.0 / (4.0 - w[[0, 2]] ** 2))
+
+
+@pytest.mark.parametrize("window, first_phase", [((-180.0, 180.0), 90.0), ((-360.0, 0.0), -270.0)])
+def test_magnitude_phase_puts_the_first_phase_in_its_window(window, first_phase):
+    w = np.logspace(-2, 2, 50)
+    response = 1.0 / (1j * w) ** 3 * (1 + 0j)          # -270 deg, i.e. +90 deg: depends on the window
+    magnitude_db, phase_deg = analysis.magnitude_phase(response, phase_window=window)
+    np.testing.assert_allclose(phase_deg, first_phase)
+    np.testing.assert_allclose(magnitude_db, -60.0 * np.log10(w))
+
+
+def test_magnitude_phase_clips_a_zero_of_the_response():
+    magnitude_db, _ = analysis.magnitude_phase([0.0 + 0j, 1.0 + 0j])
+    assert magnitude_db[0] == -200.0 and magnitude_db[1] == 0.0

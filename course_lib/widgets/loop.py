@@ -247,13 +247,7 @@ class LoopExplorer(SliderExplorer):
         self.ax_y.set_ylim(*y_limits)
         self.ax_u.set_ylim(*u_limits)
 
-        with np.errstate(divide="ignore", invalid="ignore"):
-            magnitude_db = 20.0 * np.log10(np.abs(loop_response))
-            phase_deg = np.degrees(np.unwrap(np.angle(loop_response)))
-        if phase_deg.size and np.isfinite(phase_deg[0]):
-            # Shift whole turns so the phase starts in (-360, 0] deg at the lowest frequency.
-            phase_deg -= 360.0 * np.ceil((phase_deg[0] - 1e-6) / 360.0)
-        magnitude_db = np.clip(magnitude_db, -200.0, 200.0)
+        magnitude_db, phase_deg = analysis.magnitude_phase(loop_response, phase_window=(-360.0, 0.0))
         self.line_mag.set_ydata(magnitude_db)
         self.line_phase.set_ydata(phase_deg)
         self.ax_mag.set_ylim(*live.steady_limits(self._shown_limits(self.ax_mag), magnitude_db, include=(0.0,)))

@@ -61,32 +61,6 @@ def _nice_ceiling(value: float) -> float:
     return 10.0 ** (exponent + 1)
 
 
-def _bode_lines(response: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Magnitude in dB (clipped to +-200) and unwrapped phase in degrees, starting in (-180, 180]."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        magnitude_db = 20.0 * np.log10(np.abs(response))
-        phase_deg = np.degrees(np.unwrap(np.angle(response)))
-    finite = np.isfinite(phase_deg)
-    if finite.any():
-        first = phase_deg[np.argmax(finite)]
-        phase_deg -= 360.0 * np.round((first - 1e-6) / 360.0)
-    return np.clip(magnitude_db, -200.0, 200.0), phase_deg
-
-
-def _safe_frequency_response(A, B, C, D, omega) -> np.ndarray:
-    """:func:`analysis.frequency_response`, with ``nan`` where ``j w`` hits a pole exactly."""
-    try:
-        return analysis.frequency_response(A, B, C, D, omega)
-    except np.linalg.LinAlgError:
-        values = np.full(omega.shape, np.nan, dtype=complex)
-        for k, w in enumerate(omega):
-            try:
-                values[k] = analysis.frequency_response(A, B, C, D, [w])[0]
-            except np.linalg.LinAlgError:
-                pass
-        return values
-
-
 class SystemExplorer(SliderExplorer):
     """Live explorer of an LTI system given as a function of parameters; see :func:`system_explorer`.
 
@@ -212,7 +186,7 @@ class SystemExplorer(SliderExplorer):
         readout.stability = _stability(readout.poles)
         self._retime(readout.poles)
         y = sim.simulate(A, B, C, D, self.t, np.full(self.t.size, self.step))[0]
-        response = _safe_frequency_response(A, B, C, D, self.omega)
+        response = analysis.frequency_response(A, B, C, D, self.omega)
         if readout.stable:
             gain = float((D - C @ np.linalg.solve(A, B))[0, 0]) if system.nstates else float(D[0, 0])
             readout.dc_gain = gain
@@ -273,7 +247,7 @@ class SystemExplorer(SliderExplorer):
 
     def _draw_compare_frequency(self) -> None:
         c = self.compare
-        magnitude, phase = _bode_lines(_safe_frequency_response(c.A, c.B, c.C, c.D, self.omega))
+        magnitude, phase = analysis.magnitude_phase(analysis.frequency_response(c.A, c.B, c.C, c.D, self.omega))
         self.line_compare_mag.set_ydata(magnitude)
         self.line_compare_phase.set_ydata(phase)
 
@@ -313,7 +287,7 @@ class SystemExplorer(SliderExplorer):
         if compare is not None:
             self.line_compare.set_data(t, np.clip(compare, *limits))
 
-        magnitude_db, phase_deg = _bode_lines(response)
+        magnitude_db, phase_deg = analysis.magnitude_phase(response)
         self.line_mag.set_ydata(magnitude_db)
         self.line_phase.set_ydata(phase_deg)
         mags = magnitude_db if self.compare is None else np.concatenate(
