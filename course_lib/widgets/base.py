@@ -161,8 +161,23 @@ class SliderExplorer:
     def _on_change(self, _change) -> None:
         self.update()
 
-    def update(self) -> None:  # pragma: no cover - defined by subclasses
-        raise NotImplementedError
+    def update(self) -> None:
+        """Recompute for the current slider values and redraw: one frame.
+
+        Subclasses provide ``evaluate(values)`` returning ``(readout, *data)``,
+        ``_draw(readout, *data)`` and ``_readout_table(readout)``.
+        """
+        readout, *data = self._evaluate_frame(self.values)
+        self._draw(readout, *data)
+        self.readout = readout
+        self._readout_html.value = self._readout_table(readout)
+        self._render()
+
+    def _evaluate_frame(self, values: Mapping) -> tuple:
+        return self.evaluate(values)
+
+    def _render(self) -> None:
+        self._live.render()
 
     def set(self, **values) -> None:
         """Move sliders to ``values`` (by parameter name), as a student would."""

@@ -262,13 +262,8 @@ class CurveExplorer(SliderExplorer):
             rows.append(("note", f"<span style='color:#c62828'>{html.escape(frame.banner)}</span>"))
         return _readout_grid(rows, columns=2)
 
-    def update(self) -> None:
-        """Recompute for the current slider values and redraw."""
-        frame = self.evaluate(self.values)
-        self._draw(frame)
-        self.readout = frame
-        self._readout_html.value = self._readout_table(frame)
-        self._live.render()
+    def _evaluate_frame(self, values: Mapping) -> tuple:
+        return (self.evaluate(values),)       # the frame is both the readout and what is drawn
 
 
 def curve_explorer(compute: Callable[..., Frame], params: Mapping, panels, **options) -> CurveExplorer:

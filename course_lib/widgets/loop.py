@@ -300,19 +300,12 @@ class LoopExplorer(SliderExplorer):
 
     # -- wiring --------------------------------------------------------------------------
 
-    def update(self) -> None:
-        """Recompute for the current slider values and redraw."""
-        readout, outputs, loop_response = self.evaluate(self.values)
-        self._draw(readout, outputs, loop_response)
-        self.readout = readout
-        self._readout_html.value = self._readout_table(readout)
-        self._render()
-
     def _render(self) -> None:
         if self.renderer == "image":
             self._live.render()
         else:
             self.figure.canvas.draw_idle()
+
 
 def loop_explorer(plant, controller: Callable[..., control.LTI], params: Mapping, **options) -> LoopExplorer:
     """Explore a unity-feedback loop live: sliders for the controller's parameters.

@@ -343,13 +343,6 @@ class SystemExplorer(SliderExplorer):
             rows.append(("zeros", html.escape(analysis.format_poles(readout.zeros))))
         return _readout_grid(rows)
 
-    def update(self) -> None:
-        """Recompute for the current slider values and redraw."""
-        readout, y, response = self.evaluate(self.values)
-        self._draw(readout, y, response)
-        self.readout = readout
-        self._readout_html.value = self._readout_table(readout)
-        self._live.render()
 
 
 def system_explorer(system_of_params: Callable[..., control.LTI], params: Mapping,
