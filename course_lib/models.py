@@ -153,18 +153,19 @@ def dc_motor(
 
 
 def _two_mass_matrices(
-    m1: float, d1: float, m2: float, d2: float, k: float,
+    m1: float, d1: float, m2: float, d2: float, k: float, g: float = 0.0,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """A and B of two inertias joined by a spring, the input acting on the first.
+    """A and B of two inertias joined by a spring and a damper, the input acting on the first.
 
-    ``m1 x1'' + d1 x1' + k (x1 - x2) = u`` and ``m2 x2'' + d2 x2' - k (x1 - x2) = 0``,
-    with the state ordered ``(x1, x1', x2, x2')``.
+    ``m1 x1'' + d1 x1' + k (x1 - x2) + g (x1' - x2') = u`` and
+    ``m2 x2'' + d2 x2' - k (x1 - x2) - g (x1' - x2') = 0``, with the state
+    ordered ``(x1, x1', x2, x2')``.
     """
     A = np.array([
         [0.0, 1.0, 0.0, 0.0],
-        [-k / m1, -d1 / m1, k / m1, 0.0],
+        [-k / m1, -(d1 + g) / m1, k / m1, g / m1],
         [0.0, 0.0, 0.0, 1.0],
-        [k / m2, 0.0, -k / m2, -d2 / m2],
+        [k / m2, g / m2, -k / m2, -(d2 + g) / m2],
     ])
     B = np.array([[0.0], [1.0 / m1], [0.0], [0.0]])
     return A, B
@@ -335,12 +336,7 @@ def compliant_joint(
     D = nonnegative("D (load damping)", D)
     K = positive("K (joint stiffness)", K)
     G = nonnegative("G (joint damping)", G)
-    A, B = _two_mass_matrices(m, d, M, D, K)
-    # The joint damping acts like the spring, on the rates instead of the angles.
-    A[1, 1] -= G / m
-    A[1, 3] += G / m
-    A[3, 1] += G / M
-    A[3, 3] -= G / M
+    A, B = _two_mass_matrices(m, d, M, D, K, G)
     C = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]])
     return control.ss(
         A, B, C, np.zeros((2, 1)),

@@ -59,6 +59,12 @@ def _png(fig):
     fig.savefig(io.BytesIO(), format="png")
     plt.close(fig)
 
+def _bode_into(fig, system, omega):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        control.bode_plot(system, omega=omega,
+                          ax=np.array([[fig.add_subplot(2, 2, 2)], [fig.add_subplot(2, 2, 4)]]))
+
 def _naive_loop(explorer, values):
     """What a first attempt does: new figure, high-level calls, full PNG render."""
     controller = explorer.controller(**values)
@@ -68,11 +74,7 @@ def _naive_loop(explorer, values):
     fig = plt.figure(figsize=(8.2, 4.8))
     response = control.step_response(loop.to_statespace()[0, 0], timepts=explorer.t)
     fig.add_subplot(2, 2, 1).plot(response.time, np.squeeze(response.outputs))
-    open_loop = loops.loop_transfer(explorer.plant, controller, **signals)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        control.bode_plot(open_loop, omega=explorer.omega,
-                          ax=np.array([[fig.add_subplot(2, 2, 2)], [fig.add_subplot(2, 2, 4)]]))
+    _bode_into(fig, loops.loop_transfer(explorer.plant, controller, **signals), explorer.omega)
     _png(fig)
 
 def _naive_system(explorer, values):
@@ -82,10 +84,7 @@ def _naive_system(explorer, values):
     fig.add_subplot(2, 2, 1).plot(response.time, np.squeeze(response.outputs))
     poles = system.poles()
     fig.add_subplot(2, 2, 3).plot(poles.real, poles.imag, "x")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        control.bode_plot(system, omega=explorer.omega,
-                          ax=np.array([[fig.add_subplot(2, 2, 2)], [fig.add_subplot(2, 2, 4)]]))
+    _bode_into(fig, system, explorer.omega)
     _png(fig)
 
 def _naive_curves(explorer, values):
