@@ -227,9 +227,12 @@ def magnitude_phase(response, phase_window: tuple[float, float] = (-180.0, 180.0
         ``(magnitude_db, phase_deg)``.
     """
     response = np.asarray(response, dtype=complex)
+    # A negative real value is a phase of -180 deg, not +180: the lag a causal system builds up (it is
+    # what an undamped resonance shows, the limit of ever smaller damping).
+    angle = np.where((response.imag == 0.0) & (response.real < 0.0), -np.pi, np.angle(response))
     with np.errstate(divide="ignore", invalid="ignore"):
         magnitude_db = 20.0 * np.log10(np.abs(response))
-        phase_deg = np.degrees(np.unwrap(np.angle(response)))
+        phase_deg = np.degrees(np.unwrap(angle))
     finite = np.isfinite(phase_deg)
     if finite.any():
         first = phase_deg[np.argmax(finite)]

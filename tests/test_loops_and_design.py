@@ -178,3 +178,9 @@ def test_magnitude_phase_puts_the_first_phase_in_its_window(window, first_phase)
 def test_magnitude_phase_clips_a_zero_of_the_response():
     magnitude_db, _ = analysis.magnitude_phase([0.0 + 0j, 1.0 + 0j])
     assert magnitude_db[0] == -200.0 and magnitude_db[1] == 0.0
+
+
+def test_an_undamped_resonance_lags_by_180_degrees():
+    w = np.array([1.0, 3.0])
+    _, phase_deg = analysis.magnitude_phase(4.0 / (4.0 - w**2) + 0j)      # 4/(s^2 + 4) at s = j w
+    np.testing.assert_allclose(phase_deg, [0.0, -180.0])

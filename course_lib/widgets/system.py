@@ -277,7 +277,7 @@ class SystemExplorer(SliderExplorer):
             include = (0.0,) if not np.isfinite(final) else (0.0, final)
             limits = live.steady_limits(self._shown_limits(self.ax_y), data, include=include)
             if readout.stability == "marginally stable":
-                self.banner.set_text("not asymptotically stable: poles on the imaginary axis")
+                self.banner.set_text("marginally stable: poles on the imaginary axis")
                 self.banner.set_visible(True)
             else:
                 self.banner.set_visible(False)
