@@ -14,7 +14,8 @@ export JUPYTER_PREFER_ENV_PATH := 1
 
 help:
 	@echo "make lab        set up .venv (first time, or when environment.txt changed) and start JupyterLab"
-	@echo "make test       set up .venv and run the whole test suite (library, notebooks, pairing)"
+	@echo "make test       set up .venv and run the whole test suite (library, labs, grading, browser)"
+	@echo "make unit       the library's own tests only (well under a minute)"
 	@echo "make sync       after editing a lab's .py source: update its .ipynb (outputs kept)"
 	@echo "make execute    re-run every lab so the stored outputs are current"
 	@echo "make bench      time every explorer's slider updates and every lab's execution"
@@ -41,7 +42,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest
 
 unit: $(STAMP)
-	$(BIN)/python -m pytest tests
+	$(BIN)/python -m pytest -m unit tests
 
 sync: $(STAMP)
 	$(BIN)/jupytext --to ipynb --update $(LABS)

@@ -16,7 +16,7 @@ import scipy.linalg
 
 from ._validate import finite, positive
 
-__all__ = ["time_grid", "step_input", "zoh_matrices", "simulate", "simulate_nonlinear"]
+__all__ = ["time_grid", "step_input", "zoh_matrices", "simulate", "simulate_nonlinear", "simulate_feedback"]
 
 
 def time_grid(t_final: float, n_points: int = 601) -> np.ndarray:
@@ -136,17 +136,7 @@ def simulate_nonlinear(system: control.NonlinearIOSystem, t, x0, u=0.0, rtol: fl
     numpy.ndarray
         States, shape ``(n_states, len(t))``.
     """
-    if not isinstance(system, control.NonlinearIOSystem):
-        raise ValueError(f"system must be a control.NonlinearIOSystem (control.nlsys), got "
-                         f"{type(system).__name__}; for linear systems use sim.simulate.")
-    t = np.asarray(t, dtype=float)
-    if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0) or not np.all(np.isfinite(t)):
-        raise ValueError("t must be an increasing 1-D grid of time points (use sim.time_grid).")
-    n = system.nstates
-    x0 = np.asarray(x0, dtype=float).reshape(-1)
-    if x0.size != n or not np.all(np.isfinite(x0)):
-        raise ValueError(f"x0 must hold {n} finite initial values, one per state {system.state_labels}; "
-                         f"got {x0.size}.")
+    t, x0 = _check_nonlinear(system, t, x0)
     if callable(u):
         def inputs(time):
             return np.broadcast_to(np.asarray(u(time), dtype=float), (system.ninputs,))
@@ -161,6 +151,26 @@ def simulate_nonlinear(system: control.NonlinearIOSystem, t, x0, u=0.0, rtol: fl
     def rhs(time, x):
         return system.dynamics(time, x, inputs(time))
 
+    return _integrate(rhs, t, x0, rtol, atol, bound)
+
+
+def _check_nonlinear(system, t, x0) -> tuple[np.ndarray, np.ndarray]:
+    if not isinstance(system, control.NonlinearIOSystem):
+        raise ValueError(f"system must be a control.NonlinearIOSystem (control.nlsys), got "
+                         f"{type(system).__name__}; for linear systems use sim.simulate.")
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) <= 0) or not np.all(np.isfinite(t)):
+        raise ValueError("t must be an increasing 1-D grid of time points (use sim.time_grid).")
+    n = system.nstates
+    x0 = np.asarray(x0, dtype=float).reshape(-1)
+    if x0.size != n or not np.all(np.isfinite(x0)):
+        raise ValueError(f"x0 must hold {n} finite initial values, one per state {system.state_labels}; "
+                         f"got {x0.size}.")
+    return t, x0
+
+
+def _integrate(rhs, t: np.ndarray, x0: np.ndarray, rtol: float, atol: float, bound: float) -> np.ndarray:
+    """Integrate ``x' = rhs(t, x)`` with DOP853, reporting at ``t``; ``nan`` from divergence on."""
     def diverged(_time, x):
         return bound - float(np.max(np.abs(x)))
     diverged.terminal = True
@@ -168,10 +178,73 @@ def simulate_nonlinear(system: control.NonlinearIOSystem, t, x0, u=0.0, rtol: fl
     with np.errstate(over="ignore", invalid="ignore"):
         solution = scipy.integrate.solve_ivp(rhs, (t[0], t[-1]), x0, method="DOP853", t_eval=t,
                                              rtol=rtol, atol=atol, events=diverged)
-    states = np.full((n, t.size), np.nan)
+    states = np.full((x0.size, t.size), np.nan)
     states[:, :solution.y.shape[1]] = solution.y
     if solution.status == 1:                 # stopped by the divergence event
         states[:, max(solution.y.shape[1] - 1, 0):] = np.nan
     elif solution.status < 0:
         raise ValueError(f"The integration failed: {solution.message}")
     return states
+
+
+def simulate_feedback(system: control.NonlinearIOSystem, law, t, x0, rtol: float = 1e-8,
+                      atol: float = 1e-10, bound: float = 1e8) -> tuple[np.ndarray, np.ndarray]:
+    """A nonlinear plant under a control law ``u = law(t, x)``: states and inputs on the grid ``t``.
+
+    The law sees the plant's full state, as state feedback, computed torque or
+    feedback linearization do; it may be nonlinear and time-varying (a
+    reference trajectory inside it). Integration as in
+    :func:`simulate_nonlinear`, stopping cleanly (``nan`` from then on) when a
+    state leaves ``bound``.
+
+    Parameters
+    ----------
+    system : control.NonlinearIOSystem
+        The plant ``x' = f(t, x, u)``.
+    law : callable
+        ``law(t, x)`` returns the plant's inputs (one number, or one per input).
+    t : array_like
+        Increasing time points in s, starting at the initial time.
+    x0 : array_like
+        Initial state, in the system's state order.
+    rtol, atol, bound : float, optional
+        Tolerances of the integrator, and the magnitude at which a state counts
+        as diverged.
+
+    Returns
+    -------
+    states : numpy.ndarray
+        Shape ``(n_states, len(t))``.
+    inputs : numpy.ndarray
+        The law's output along the solution, shape ``(n_inputs, len(t))``
+        (``nan`` where the states are).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from course_lib import models, sim
+    >>> pendulum = models.pendulum(k_over_m=0.5)
+    >>> t = sim.time_grid(10.0, 201)
+    >>> # hold the pendulum up by feedback linearization: u = (g/l) sin(theta) - 4 (theta - pi) - 4 theta_dot
+    >>> x, u = sim.simulate_feedback(pendulum, lambda t, x: 9.81 * np.sin(x[0]) - 4 * (x[0] - np.pi) - 4 * x[1],
+    ...                              t, [np.pi - 0.3, 0.0])
+    >>> round(float(x[0, -1]), 3) == round(float(np.pi), 3)
+    True
+    """
+    t, x0 = _check_nonlinear(system, t, x0)
+    if not callable(law):
+        raise ValueError("law must be a function law(t, x) that returns the plant's inputs.")
+    m = system.ninputs
+
+    def inputs(time, x):
+        return np.broadcast_to(np.asarray(law(time, x), dtype=float), (m,))
+
+    def rhs(time, x):
+        return system.dynamics(time, x, inputs(time, x))
+
+    states = _integrate(rhs, t, x0, rtol, atol, bound)
+    applied = np.full((m, t.size), np.nan)
+    for k in range(t.size):
+        if np.all(np.isfinite(states[:, k])):
+            applied[:, k] = inputs(t[k], states[:, k])
+    return states, applied

@@ -363,9 +363,9 @@ widgets.curve_explorer(
     pendulum_frame,
     {"theta0": widgets.Param(1.0, 179.0, 30.0, label="initial angle θ0", unit="deg"),
      "damping": widgets.Param(0.0, 2.0, 0.5, label="damping k/m", unit="1/s")},
-    [widgets.Panel([widgets.Curve("nonlinear", "nonlinear (solve_ivp)"),
+    [widgets.CurvesPanel([widgets.Curve("nonlinear", "nonlinear (solve_ivp)"),
                     widgets.Curve("linear", "linearized about 0", "--")], "angle θ", "deg", xlabel=""),
-     widgets.Panel([widgets.Curve("error", "nonlinear − linear", color="C3")], "error", "deg", include=(0.0,))],
+     widgets.CurvesPanel([widgets.Curve("error", "nonlinear − linear", color="C3")], "error", "deg", include=(0.0,))],
     title="Example 6/7: nonlinear pendulum against its linearization about the hanging equilibrium",
 )
 

@@ -461,13 +461,13 @@ def rc_frame(omega):
 
 widgets.curve_explorer(
     rc_frame, {"omega": widgets.Param(0.1, 1000.0, 10.0, scale="log", label="input frequency ω", unit="rad/s")},
-    [widgets.Panel([widgets.Curve("u", "input u", "--", color="0.45"), widgets.Curve("y", "output y")],
+    [widgets.CurvesPanel([widgets.Curve("u", "input u", "--", color="0.45"), widgets.Curve("y", "output y")],
                    "voltage", "V", xlabel="time in periods of the input, t ω / 2π (the last four)",
                    xlim=(0.0, 4.0), ylim=(-1.1, 1.6)),
-     widgets.Panel([widgets.Curve("magnitude", "|G(jω)|"), widgets.Curve("measured_mag", "measured", "o", color="C1")],
+     widgets.CurvesPanel([widgets.Curve("magnitude", "|G(jω)|"), widgets.Curve("measured_mag", "measured", "o", color="C1")],
                    "magnitude", "dB", xlabel="frequency ω in rad/s", xscale="log", xlim=(0.1, 1000.0),
                    ylim=(-45.0, 5.0)),
-     widgets.Panel([widgets.Curve("phase", "arg G(jω)"), widgets.Curve("measured_phase", "measured", "o", color="C1")],
+     widgets.CurvesPanel([widgets.Curve("phase", "arg G(jω)"), widgets.Curve("measured_phase", "measured", "o", color="C1")],
                    "phase", "deg", xlabel="frequency ω in rad/s", xscale="log", xlim=(0.1, 1000.0),
                    ylim=(-95.0, 5.0))],
     columns=3, figsize=(10.0, 3.2),

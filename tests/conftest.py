@@ -1,9 +1,35 @@
-"""Shared test configuration."""
+"""Shared test configuration: the Agg backend, and markers that say what each test covers.
+
+``make unit`` runs ``pytest -m unit``: the library's own tests, well under a minute.
+``make test`` runs everything: also the labs (nbval, pairing, explorers driven in
+the lab's kernel), the grading of planted submissions and the browser tests.
+"""
+
+from pathlib import Path
 
 import matplotlib
+import pytest
 
-# Tests draw with Agg; the labs themselves choose ipympl in their setup cell.
+# Tests draw with Agg; the labs choose their backend in their setup cell.
 matplotlib.use("Agg")
 
 # Notebooks under fixtures/ are test data (planted submissions), not labs to validate.
 collect_ignore_glob = ["fixtures/*", "fixtures/**/*"]
+
+#: Test files (by name) that run whole labs, and those that grade submissions.
+_NOTEBOOK_FILES = {"test_notebooks.py", "test_lab_explorers.py"}
+_GRADING_FILES = {"test_grading.py"}
+
+
+def pytest_collection_modifyitems(items):
+    """Mark every test as unit, notebook, grading or browser by what it runs."""
+    for item in items:
+        path = Path(str(item.fspath))
+        if item.get_closest_marker("browser"):
+            continue
+        if path.suffix == ".ipynb" or path.name in _NOTEBOOK_FILES:
+            item.add_marker(pytest.mark.notebook)
+        elif path.name in _GRADING_FILES:
+            item.add_marker(pytest.mark.grading)
+        else:
+            item.add_marker(pytest.mark.unit)

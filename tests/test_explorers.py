@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from course_lib import analysis, models, sim, widgets
-from sweeps import sweep_every_slider
+from sweeps import sweep_every_slider, plotted
 
 
 def second_order_readouts(system, values):
@@ -64,9 +64,9 @@ def pendulum():
     """The explorer of lab 02, section 2.6."""
     return widgets.curve_explorer(
         pendulum_frame, {"theta0": widgets.Param(1.0, 179.0, 30.0), "damping": widgets.Param(0.0, 2.0, 0.5)},
-        [widgets.Panel([widgets.Curve("nonlinear", "nonlinear"), widgets.Curve("linear", "linear", "--")],
+        [widgets.CurvesPanel([widgets.Curve("nonlinear", "nonlinear"), widgets.Curve("linear", "linear", "--")],
                        "angle θ", "deg"),
-         widgets.Panel(["error"], "error", "deg", include=(0.0,))])
+         widgets.CurvesPanel(["error"], "error", "deg", include=(0.0,))])
 
 
 W_GRID = np.logspace(-1, 3, 100)
@@ -83,8 +83,8 @@ def frequency_panels():
     """A time panel and a log-frequency panel side by side, as lab 03's RC explorer has them."""
     return widgets.curve_explorer(
         rc_frame, {"omega": widgets.Param(0.1, 1000.0, 10.0, scale="log")},
-        [widgets.Panel(["u"], "u", "V", ylim=(-1.1, 1.1)),
-         widgets.Panel(["magnitude", widgets.Curve("point", style="o")], "magnitude", "dB",
+        [widgets.CurvesPanel(["u"], "u", "V", ylim=(-1.1, 1.1)),
+         widgets.CurvesPanel(["magnitude", widgets.Curve("point", style="o")], "magnitude", "dB",
                        xlabel="ω in rad/s", xscale="log")],
         columns=2)
 
@@ -111,18 +111,12 @@ def rc_frame_of_the_lab(omega):
 def rc_circuit():
     return widgets.curve_explorer(
         rc_frame_of_the_lab, {"omega": widgets.Param(0.1, 1000.0, 10.0, scale="log")},
-        [widgets.Panel(["u", "y"], "voltage", "V", ylim=(-1.1, 1.6)),
-         widgets.Panel(["magnitude", widgets.Curve("measured_mag", style="o")], "magnitude", "dB",
+        [widgets.CurvesPanel(["u", "y"], "voltage", "V", ylim=(-1.1, 1.6)),
+         widgets.CurvesPanel(["magnitude", widgets.Curve("measured_mag", style="o")], "magnitude", "dB",
                        xscale="log", xlim=(0.1, 1000.0), ylim=(-45.0, 5.0)),
-         widgets.Panel(["phase", widgets.Curve("measured_phase", style="o")], "phase", "deg",
+         widgets.CurvesPanel(["phase", widgets.Curve("measured_phase", style="o")], "phase", "deg",
                        xscale="log", xlim=(0.1, 1000.0), ylim=(-95.0, 5.0))],
         columns=3, figsize=(10.0, 3.2))
-
-
-def plotted(explorer):
-    lines = ([explorer.line_y, explorer.line_mag, explorer.line_phase, explorer.line_poles]
-             if isinstance(explorer, widgets.SystemExplorer) else list(explorer.lines.values()))
-    return [np.asarray(line.get_ydata(), dtype=float).copy() for line in lines]
 
 
 def finite_limits(explorer, _name):
@@ -147,8 +141,8 @@ def test_random_parameter_combinations_never_raise(capsys):
             values = {name: slider.base ** rng.uniform(slider.min, slider.max)
                       for name, slider in explorer.sliders.items()}
             explorer.set(**values)
-            assert explorer.readout.values == pytest.approx(explorer.values)
-            assert explorer.readout.stable           # a DC motor with positive parameters always is
+            assert explorer.frame.values == pytest.approx(explorer.values)
+            assert explorer.frame["stability"] == "stable"           # a DC motor with positive parameters always is
     assert capsys.readouterr().out == ""
 
 
@@ -163,45 +157,44 @@ def test_rc_explorer_measures_the_frequency_response():
 def test_system_explorer_readouts_match_the_second_order_formulas():
     explorer = second_order(t_final=20.0)
     explorer.set(zeta=0.3, wn=2.0)
-    readout = explorer.readout
-    assert readout.stable and readout.dc_gain == pytest.approx(1.0)
-    assert readout.metrics.overshoot == pytest.approx(100 * np.exp(-np.pi * 0.3 / np.sqrt(1 - 0.09)), rel=1e-3)
-    np.testing.assert_allclose(np.sort_complex(readout.poles),
+    frame = explorer.frame
+    assert frame["stability"] == "stable" and frame["dc_gain"] == pytest.approx(1.0)
+    assert frame["metrics"].overshoot == pytest.approx(100 * np.exp(-np.pi * 0.3 / np.sqrt(1 - 0.09)), rel=1e-3)
+    np.testing.assert_allclose(np.sort_complex(frame["poles"]),
                                np.sort_complex([-0.6 - 2 * np.sqrt(0.91) * 1j, -0.6 + 2 * np.sqrt(0.91) * 1j]))
-    assert "overshoot" in explorer._readout_html.value and "-0.6 ± 1.91j" in explorer._readout_html.value
+    assert "overshoot" in explorer.readout_html and "-0.6 ± 1.91j" in explorer.readout_html
     assert not explorer.banner.get_visible()
 
 
-def test_system_explorer_shows_instability_with_a_banner_and_a_clipped_response():
+def test_system_explorer_shows_instability_with_a_banner_and_a_fixed_window():
     explorer = second_order()
     explorer.set(zeta=-0.2)
-    assert explorer.readout.stability == "unstable" and not explorer.readout.stable
+    assert explorer.frame["stability"] == "unstable"
     assert explorer.banner.get_visible() and "UNSTABLE" in explorer.banner.get_text()
-    assert "UNSTABLE" in explorer._readout_html.value
-    low, high = explorer.ax_y.get_ylim()
-    y = explorer.line_y.get_ydata()
-    assert np.nanmax(y) <= high and np.nanmin(y) >= low
+    assert "UNSTABLE" in explorer.readout_html
+    assert explorer.panels[0].axes[0].get_ylim() == pytest.approx((-1.5, 2.5))   # around the unit step
+    assert np.nanmax(np.abs(explorer.lines["y"].get_ydata())) > 2.5               # leaves it, unflattened
     explorer.set(zeta=0.5)
-    assert explorer.readout.stable and not explorer.banner.get_visible()
+    assert explorer.frame["stability"] == "stable" and not explorer.banner.get_visible()
 
 
 def test_system_explorer_calls_poles_on_the_axis_marginally_stable():
     explorer = second_order()
     explorer.set(zeta=0.0)
-    assert explorer.readout.stability == "marginally stable"
+    assert explorer.frame["stability"] == "marginally stable"
     assert explorer.banner.get_visible() and "imaginary axis" in explorer.banner.get_text()
-    assert explorer.readout.metrics is None
+    assert explorer.frame.get("metrics") is None
 
 
 def test_system_explorer_follows_the_time_scale_when_not_given_one():
     explorer = widgets.system_explorer(lambda a: control.tf([a], [1.0, a]), {"a": (0.01, 100.0, 1.0, "log")})
-    assert explorer.t[-1] == pytest.approx(10.0)               # 8 / a rounded up to 1-2-5
+    assert explorer.frames.t[-1] == pytest.approx(10.0)               # 8 / a rounded up to 1-2-5
     explorer.set(a=100.0)
-    assert explorer.t[-1] == pytest.approx(0.1)
-    assert explorer.readout.metrics.settling_time == pytest.approx(4 / 100.0, rel=0.05)
+    assert explorer.frames.t[-1] == pytest.approx(0.1)
+    assert explorer.frame["metrics"].settling_time == pytest.approx(4 / 100.0, rel=0.05)
     explorer.set(a=0.01)
-    assert explorer.t[-1] == pytest.approx(1000.0)
-    assert explorer.ax_y.get_xlim() == pytest.approx((0.0, 1000.0))
+    assert explorer.frames.t[-1] == pytest.approx(1000.0)
+    assert explorer.panels[0].axes[0].get_xlim() == pytest.approx((0.0, 1000.0))
 
 
 def test_system_explorer_shows_errors_of_the_model_as_a_message():
@@ -210,19 +203,19 @@ def test_system_explorer_shows_errors_of_the_model_as_a_message():
     explorer = widgets.system_explorer(motor, {"R": (1.0, 3.0, 2.0)}, input="u", output="omega")
     explorer.set(R=1.0)
     assert "R (armature resistance)" in explorer.banner.get_text()
-    assert "R (armature resistance)" in explorer._readout_html.value
+    assert "R (armature resistance)" in explorer.readout_html
     explorer.set(R=2.5)
-    assert explorer.readout.stable and not explorer.banner.get_visible()
+    assert explorer.frame["stability"] == "stable" and not explorer.banner.get_visible()
 
 
 def test_system_explorer_draws_zeros_and_the_comparison():
     explorer = widgets.system_explorer(lambda z: control.tf([1.0, z], [1.0, 3.0, 2.0]), {"z": (0.5, 5.0, 1.5)},
                                        compare=control.tf([2.0], [1.0, 3.0, 2.0]), t_final=8.0)
-    np.testing.assert_allclose(explorer.line_zeros.get_xdata(), [-1.5])
-    compare = explorer.line_compare.get_ydata()
+    np.testing.assert_allclose(explorer.lines["zeros"].get_xdata(), [-1.5])
+    compare = explorer.lines["compare"].get_ydata()
     assert compare[-1] == pytest.approx(1.0, abs=1e-3)
     explorer.set(z=3.0)
-    np.testing.assert_allclose(explorer.line_zeros.get_xdata(), [-3.0])
+    np.testing.assert_allclose(explorer.lines["zeros"].get_xdata(), [-3.0])
 
 
 @pytest.mark.parametrize("arguments, words", [
@@ -247,8 +240,8 @@ def test_curve_explorer_readouts_and_banner_from_the_compute_function():
         t = np.linspace(0.0, 5.0, 51)
         return widgets.Frame({"y": (t, np.exp(-a * t))}, {"y(5 s)": float(np.exp(-5 * a)), "note": "decay"},
                              banner="slow" if a < 0.2 else "")
-    explorer = widgets.curve_explorer(compute, {"a": (0.1, 1.0, 0.5)}, widgets.Panel(["y"], "y"))
-    assert "y(5 s)" in explorer._readout_html.value and "0.0821" in explorer._readout_html.value
+    explorer = widgets.curve_explorer(compute, {"a": (0.1, 1.0, 0.5)}, widgets.CurvesPanel(["y"], "y"))
+    assert "y(5 s)" in explorer.readout_html and "0.0821" in explorer.readout_html
     explorer.set(a=0.1)
     assert explorer.banner.get_visible() and explorer.banner.get_text() == "slow"
     explorer.set(a=1.0)
@@ -260,17 +253,17 @@ def test_curve_explorer_readouts_and_banner_from_the_compute_function():
 
 def test_curve_explorer_accepts_a_plain_dict_or_tuple():
     t = np.linspace(0.0, 1.0, 11)
-    as_dict = widgets.curve_explorer(lambda a: {"y": (t, a * t)}, {"a": (0.0, 2.0, 1.0)}, widgets.Panel(["y"]))
-    assert as_dict.readout.readouts == {}
+    as_dict = widgets.curve_explorer(lambda a: {"y": (t, a * t)}, {"a": (0.0, 2.0, 1.0)}, widgets.CurvesPanel(["y"]))
+    assert as_dict.readouts == {}
     as_tuple = widgets.curve_explorer(lambda a: ({"y": (t, a * t)}, {"slope": a}), {"a": (0.0, 2.0, 1.0)},
-                                      widgets.Panel(["y"]))
-    assert as_tuple.readout.readouts == {"slope": 1.0}
+                                      widgets.CurvesPanel(["y"]))
+    assert as_tuple.readouts == {"slope": 1.0}
 
 
 @pytest.mark.parametrize("panels, words", [
-    ([], "Panel"),
-    (["y"], "Panel"),
-    ([widgets.Panel(["y"]), widgets.Panel(["y"])], "one panel only"),
+    ([], "panel"),
+    (["y"], "panel"),
+    ([widgets.CurvesPanel(["y"]), widgets.CurvesPanel(["y"])], "one panel only"),
 ])
 def test_curve_explorer_explains_bad_panels(panels, words):
     with pytest.raises(ValueError, match=words):
@@ -286,7 +279,7 @@ def test_curve_explorer_explains_bad_panels(panels, words):
 ])
 def test_panels_explain_bad_values(kwargs, words):
     with pytest.raises(ValueError, match=words):
-        widgets.Panel(**kwargs)
+        widgets.CurvesPanel(**kwargs)
 
 
 def test_frame_coercion_explains_what_it_needs():

@@ -21,21 +21,18 @@ LABS = Path(__file__).resolve().parents[1] / "labs"
 SOURCES = sorted(p for p in LABS.rglob("[0-9][0-9]_*.py") if ".ipynb_checkpoints" not in p.parts)
 
 PROBE = r'''
-import contextlib, gc, io, json, warnings
+import contextlib, io, json, warnings
 import numpy as np
-from course_lib import widgets
+from course_lib.widgets.testing import find_explorers, slider_positions
 
 def _positions(slider, rng):
-    if hasattr(slider, "base"):
-        low, high = slider.min, slider.max
-        exponents = list(np.linspace(low, high, 5)) + list(rng.uniform(low, high, 3))
-        return [slider.base ** e for e in exponents]
-    return list(np.linspace(slider.min, slider.max, 5)) + list(rng.uniform(slider.min, slider.max, 3))
+    between = rng.uniform(slider.min, slider.max, 3)
+    return list(slider_positions(slider, 5)) + list(slider.base ** between if hasattr(slider, "base") else between)
 
 def _drive(explorer, rng):
     report = {"title": explorer.title or type(explorer).__name__, "moves": 0, "unchanged": [], "problems": []}
     def move(values):
-        before = explorer._live.widget.value
+        before = explorer.image
         moved = any(not np.isclose(explorer.sliders[n].value, v) for n, v in values.items())
         out, err = io.StringIO(), io.StringIO()
         try:
@@ -48,7 +45,7 @@ def _drive(explorer, rng):
         if out.getvalue() or err.getvalue():
             report["problems"].append(f"{values}: printed {(out.getvalue() + err.getvalue())[:200]!r}")
         report["moves"] += 1
-        if moved and explorer._live.widget.value == before:
+        if moved and explorer.image == before:
             report["unchanged"].append({k: float(v) for k, v in values.items()})
     for name, slider in explorer.sliders.items():
         start = slider.value
@@ -60,7 +57,7 @@ def _drive(explorer, rng):
     return report
 
 _rng = np.random.default_rng(7)
-for _explorer in [o for o in gc.get_objects() if isinstance(o, widgets.SliderExplorer)]:
+for _explorer in find_explorers():
     print(json.dumps(_drive(_explorer, _rng)))
 '''
 

@@ -7,7 +7,7 @@ import pytest
 from matplotlib.figure import Figure
 from PIL import Image
 
-from course_lib import live
+from course_lib.widgets import live
 
 
 def make_figure():

@@ -27,20 +27,23 @@ def motor_explorer():
 
 
 def plotted(explorer):
-    return [line.get_ydata().copy() for line in
-            (explorer.line_y, explorer.line_u, explorer.line_mag, explorer.line_phase)]
+    return [np.asarray(explorer.lines[name].get_ydata(), dtype=float).copy()
+            for name in ("y", "u", "L.magnitude", "L.phase")]
 
 
-def clipped_and_matching_readout(explorer, name):
-    assert explorer.readout.values[name] == pytest.approx(explorer.sliders[name].value)
-    y_low, y_high = explorer.ax_y.get_ylim()
-    y = explorer.line_y.get_ydata()
-    assert np.all((y[np.isfinite(y)] >= y_low) & (y[np.isfinite(y)] <= y_high)), "unclipped output"
+def inside_view_and_matching_readout(explorer, name):
+    assert explorer.frame.values[name] == pytest.approx(explorer.sliders[name].value)
+    y_low, y_high = explorer.panels[0].axes[0].get_ylim()
+    y = explorer.lines["y"].get_ydata()
+    if explorer.frame["stability"] == "stable":
+        assert np.all((y[np.isfinite(y)] >= y_low) & (y[np.isfinite(y)] <= y_high)), "output outside the view"
+    else:
+        assert explorer.banner.get_visible(), "a loop that is not stable needs its banner"
 
 
 @pytest.mark.parametrize("make", [cruise_explorer, motor_explorer])
 def test_every_slider_position_updates_the_plots_without_errors(make, capsys):
-    sweep_every_slider(make(), plotted, clipped_and_matching_readout)
+    sweep_every_slider(make(), plotted, inside_view_and_matching_readout)
     captured = capsys.readouterr()
     assert captured.out == "" and captured.err == ""
 
@@ -51,49 +54,49 @@ def test_random_slider_positions_never_raise():
     for _ in range(12):
         values = {name: rng.uniform(s.min, s.max) for name, s in explorer.sliders.items()}
         explorer.set(**values)
-        assert explorer.readout.values == pytest.approx(explorer.values)
+        assert explorer.frame.values == pytest.approx(explorer.values)
 
 
 def test_moving_a_slider_changes_the_response():
     explorer = cruise_explorer()
-    y_before = explorer.line_y.get_ydata().copy()
-    mag_before = explorer.line_mag.get_ydata().copy()
+    y_before = explorer.lines["y"].get_ydata().copy()
+    mag_before = explorer.lines["L.magnitude"].get_ydata().copy()
     explorer.set(Kp=3000.0)
-    assert not np.allclose(explorer.line_y.get_ydata(), y_before)
-    assert not np.allclose(explorer.line_mag.get_ydata(), mag_before)
+    assert not np.allclose(explorer.lines["y"].get_ydata(), y_before)
+    assert not np.allclose(explorer.lines["L.magnitude"].get_ydata(), mag_before)
 
 
-def test_unstable_setting_shows_a_banner_and_a_clipped_response():
+def test_unstable_setting_shows_a_banner_and_a_fixed_window():
     explorer = cruise_explorer()
     explorer.set(Kp=-1000.0)               # b + Kp < 0: a pole in the right half plane
-    assert not explorer.readout.stable
+    assert explorer.frame["stability"] == "unstable"
     assert explorer.banner.get_visible() and "UNSTABLE" in explorer.banner.get_text()
-    low, high = explorer.ax_y.get_ylim()
-    y = explorer.line_y.get_ydata()
-    assert np.nanmax(y) <= high and np.nanmin(y) >= low
-    assert "UNSTABLE" in explorer._readout_html.value
+    # The view stays around the reference (20 m/s); the response leaves it instead of being flattened.
+    assert explorer.panels[0].axes[0].get_ylim() == pytest.approx((-30.0, 50.0))
+    assert np.nanmax(np.abs(explorer.lines["y"].get_ydata())) > 50.0
+    assert "UNSTABLE" in explorer.readout_html
     explorer.set(Kp=1200.0)
-    assert explorer.readout.stable and not explorer.banner.get_visible()
+    assert explorer.frame["stability"] == "stable" and not explorer.banner.get_visible()
 
 
 def test_readouts_match_the_loop():
     explorer = cruise_explorer()
     explorer.set(Kp=1200.0, Ki=800.0)
-    readout = explorer.readout
+    frame = explorer.frame
     # m s^2 + (b + Kp) s + Ki = 1000 s^2 + 1600 s + 800  ->  s = -0.8 ± 0.4 j
-    np.testing.assert_allclose(np.sort_complex(readout.poles), [-0.8 - 0.4j, -0.8 + 0.4j])
-    assert readout.steady_state_error == pytest.approx(0.0, abs=1e-9)
-    assert readout.error_after_disturbance == pytest.approx(0.0, abs=1e-9)
+    np.testing.assert_allclose(np.sort_complex(frame["poles"]), [-0.8 - 0.4j, -0.8 + 0.4j])
+    assert frame["steady_state_error"] == pytest.approx(0.0, abs=1e-9)
+    assert frame["error_after_disturbance"] == pytest.approx(0.0, abs=1e-9)
     explorer.set(Ki=0.0)
     # P control: e = b/Kp v + R/Kp with v = (Kp V - R)/(b + Kp)
     v_after = (1200.0 * 20.0 - 15000.0) / 1600.0
-    assert readout is not explorer.readout
-    assert explorer.readout.error_after_disturbance == pytest.approx(20.0 - v_after)
-    assert explorer.readout.steady_state_error == pytest.approx(400.0 * 20.0 / 1600.0)
+    assert frame is not explorer.frame
+    assert explorer.frame["error_after_disturbance"] == pytest.approx(20.0 - v_after)
+    assert explorer.frame["steady_state_error"] == pytest.approx(400.0 * 20.0 / 1600.0)
     # L = Kp / (m s + b): |L| = 1 at w_c = sqrt(Kp^2 - b^2) / m, phase margin 180° - atan(m w_c / b)
     w_c = np.sqrt(1200.0**2 - 400.0**2) / 1000.0
-    assert explorer.readout.margins.gain_crossover == pytest.approx(w_c)
-    assert explorer.readout.margins.phase_margin == pytest.approx(180.0 - np.degrees(np.arctan(1000.0 * w_c / 400.0)))
+    assert explorer.frame["margins"].gain_crossover == pytest.approx(w_c)
+    assert explorer.frame["margins"].phase_margin == pytest.approx(180.0 - np.degrees(np.arctan(1000.0 * w_c / 400.0)))
 
 
 def test_controller_errors_show_as_a_message_not_a_traceback():
@@ -105,7 +108,7 @@ def test_controller_errors_show_as_a_message_not_a_traceback():
                                      control_input="tau", t_final=20.0)
     explorer.set(Kp=0.5)
     assert "not allowed" in explorer.banner.get_text()
-    assert "not allowed" in explorer._readout_html.value
+    assert "not allowed" in explorer.readout_html
 
 
 @pytest.mark.parametrize("spec, words", [
@@ -129,13 +132,15 @@ def test_disturbance_needs_an_input():
 
 def test_explorer_axes_stay_put_under_the_course_style():
     import matplotlib as mpl
+    from matplotlib.layout_engine import ConstrainedLayoutEngine, TightLayoutEngine
 
     from course_lib import plots
 
     with mpl.rc_context():
         plots.use_course_style()            # turns on constrained layout for ordinary figures
         explorer = cruise_explorer()
-        assert explorer.figure.get_layout_engine() is None
+        # Laid out once at the first draw, then fixed: no engine moves the axes any more.
+        assert not isinstance(explorer.figure.get_layout_engine(), (ConstrainedLayoutEngine, TightLayoutEngine))
         before = [ax.get_position().bounds for ax in explorer.figure.axes]
         explorer.set(Kp=9000.0, Ki=4000.0)
         explorer.set(Kp=-1000.0)

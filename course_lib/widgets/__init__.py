@@ -1,26 +1,14 @@
 """Interactive explorers: sliders for gains and parameters, plots that follow live.
 
-:func:`loop_explorer` is the course's generic explorer of a feedback loop. Given
-a plant, a function that builds the controller from named parameters, and a
-slider range for each parameter, it shows
+An explorer is a *frame function* (parameters -> a :class:`Frame` of data and
+readouts) and a list of *panels* that draw the frame (:mod:`.panels`); the
+:class:`Explorer` wires sliders, panels, readouts and the fast-redrawing
+figure (:mod:`.live`) together. The course's kinds (:mod:`.explorers`):
 
-* the closed-loop response to a reference step (and to a disturbance step, where
-  the task has one) with the reference drawn in,
-* the control effort,
-* the Bode plot of the loop transfer ``L = P C`` with the 0 dB and -180 deg lines,
-* readouts: overshoot, settling time, steady-state error, gain and phase
-  margins, closed-loop poles.
-
-The figure is built once; moving a slider recomputes the loop with state-space
-numerics on fixed grids and replaces the data of the existing lines. By default
-the figure is a :class:`~course_lib.live.LiveFigure`: its axes, ticks and
-labels are drawn once and only the moving lines are redrawn per frame, shown as
-an image widget. ``renderer="canvas"`` shows it on an ipympl canvas instead,
-redrawn whole on each move (slower; kept for comparison).
-
-Two more explorers cover what is not a feedback loop, both on a
-:class:`~course_lib.live.LiveFigure`:
-
+* :func:`loop_explorer` — a unity-feedback loop: reference and disturbance step
+  response with the control effort, Bode plot of the loop transfer with the
+  margins, readouts (overshoot, settling time, steady-state errors, margins,
+  closed-loop poles);
 * :func:`system_explorer` — an LTI system given as a function of parameters:
   step response, Bode plot, poles and zeros, with readouts (stable, marginally
   stable or UNSTABLE, overshoot, rise and settling time, static gain, dominant
@@ -28,16 +16,20 @@ Two more explorers cover what is not a feedback loop, both on a
 * :func:`curve_explorer` — any curves computed from parameters (say a
   nonlinear simulation against its linearization), in panels of the lab's
   choosing, with readouts and a banner.
+
+Panels: :class:`TimePanel`, :class:`BodePanel`, :class:`NyquistPanel`,
+:class:`PoleZeroPanel` (with a :class:`SpecRegion`), :class:`RootLocusPanel`,
+:class:`CurvesPanel`. ``docs/maintainers.md`` shows how to build a new kind.
 """
 
-from .base import Param, SliderExplorer
-from .curves import Curve, CurveExplorer, Frame, Panel, curve_explorer
-from .loop import LoopExplorer, LoopReadout, loop_explorer
-from .system import SystemExplorer, SystemReadout, system_explorer
+from .base import Explorer, Frame, Param, Verdict, fmt, verdict_of_stability
+from .explorers import curve_explorer, loop_explorer, system_explorer
+from .panels import (BodePanel, Curve, CurvesPanel, FrequencyData, LocusData, NyquistPanel, Panel, PoleZeroData,
+                     PoleZeroPanel, RootLocusPanel, SpecRegion, TimeData, TimePanel)
 
 __all__ = [
-    "Param", "SliderExplorer",
-    "LoopReadout", "LoopExplorer", "loop_explorer",
-    "SystemReadout", "SystemExplorer", "system_explorer",
-    "Curve", "Panel", "Frame", "CurveExplorer", "curve_explorer",
+    "Param", "Frame", "Verdict", "fmt", "verdict_of_stability", "Explorer",
+    "loop_explorer", "system_explorer", "curve_explorer",
+    "Curve", "Panel", "TimePanel", "TimeData", "BodePanel", "NyquistPanel", "FrequencyData",
+    "PoleZeroPanel", "PoleZeroData", "SpecRegion", "RootLocusPanel", "LocusData", "CurvesPanel",
 ]

@@ -1,21 +1,36 @@
-"""What every explorer shares: slider ranges, the slider and readout panel, readout formatting."""
+"""The explorer protocol: parameters -> a frame of data -> panels draw it -> readouts.
+
+An :class:`Explorer` owns the sliders (one :class:`Param` each), a figure made
+of :mod:`panels <course_lib.widgets.panels>`, and a readout table. On every
+slider move it calls the *frame function* with the parameter values by name;
+the function returns a :class:`Frame` — the data each panel draws (under the
+panel's key), the readouts, and a banner — and the explorer hands the frame to
+every panel, fills the readout table and renders the figure through a
+:class:`~course_lib.widgets.live.LiveFigure`, which redraws only what moved.
+
+A ``ValueError`` (or ``ZeroDivisionError``, ``LinAlgError``) raised by the
+frame function is shown as a banner and a readout, never as a traceback: the
+sliders are the student's, and every position must give an answer.
+"""
 
 from __future__ import annotations
 
 import html
 import math
-from collections.abc import Mapping
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 
 import ipywidgets as ipw
 import numpy as np
-from matplotlib import ticker as mpl_ticker
-from matplotlib import transforms as mpl_transforms
+from matplotlib.figure import Figure
 
 from .._validate import finite, one_of
+from .live import LiveFigure
 
+__all__ = ["Param", "Frame", "Verdict", "fmt", "verdict_of_stability", "Explorer"]
 
-__all__ = ["Param", "SliderExplorer"]
+#: Errors of a frame function that mean "this setting has no answer", shown instead of raised.
+FRAME_ERRORS = (ValueError, ZeroDivisionError, np.linalg.LinAlgError)
 
 
 @dataclass(frozen=True)
@@ -84,100 +99,251 @@ class Param:
                                readout_format=".4g", **common)
 
 
-def _fmt(value: float, unit: str = "", digits: int = 3) -> str:
-    if value is None or not np.isfinite(value):
-        return "∞" if value is not None and np.isinf(value) else "—"
-    text = f"{value:.{digits}g}"
-    return f"{text} {unit}".strip()
+def fmt(value, unit: str = "", digits: int = 3) -> str:
+    """A readout number: ``digits`` significant digits and the unit; ``∞`` and ``—`` for inf and nan."""
+    if value is None:
+        return "—"
+    value = float(value)
+    if not np.isfinite(value):
+        return "∞" if np.isinf(value) else "—"
+    return f"{value:.{digits}g} {unit}".strip()
 
 
-def _readout_grid(rows, columns: int = 3) -> str:
-    """Readout rows ``(name, html value)`` as the compact grid the explorers show."""
-    cells = "".join(f"<span style='color:#555'>{name}</span><b>{value}</b>" for name, value in rows)
+@dataclass(frozen=True)
+class Verdict:
+    """A readout shown in bold and colour, e.g. the stability of the loop."""
+
+    text: str
+    color: str = "#c62828"
+
+    def html(self) -> str:
+        return f"<span style='color:{self.color}'><b>{html.escape(self.text)}</b></span>"
+
+
+_STABILITY_COLOURS = {"stable": "#2e7d32", "marginally stable": "#ef6c00", "unstable": "#c62828"}
+
+
+def verdict_of_stability(stability: str) -> Verdict:
+    """The readout of a stability verdict: green stable, orange marginally stable, red UNSTABLE."""
+    one_of("stability", stability, tuple(_STABILITY_COLOURS))
+    return Verdict(stability.upper() if stability == "unstable" else stability, _STABILITY_COLOURS[stability])
+
+
+@dataclass
+class Frame:
+    """What a frame function returns for one setting of the sliders.
+
+    Parameters
+    ----------
+    data : dict
+        What the panels draw, each panel's data under its key (see the panels'
+        docstrings): for example a :class:`~course_lib.widgets.panels.TimeData`
+        under ``"response"``, or ``(x, y)`` curves for a
+        :class:`~course_lib.widgets.panels.CurvesPanel`. Also any numbers a
+        lab or a test wants to read back (``frame["poles"]``).
+    readouts : dict of str to number, str or Verdict
+        The readout table, in this order. Numbers are shown with three
+        significant digits (format them with :func:`fmt` to add a unit).
+    banner : str, optional
+        A warning across the first panel ("UNSTABLE — response clipped"); empty
+        for none.
+    values : dict, optional
+        The parameter values of the frame (filled in by the explorer).
+    """
+
+    data: dict
+    readouts: dict = field(default_factory=dict)
+    banner: str = ""
+    values: dict = field(default_factory=dict)
+
+    def __getitem__(self, key: str):
+        return self.data[key]
+
+    def get(self, key: str, default=None):
+        """``data[key]``, or ``default`` when the frame has no such entry."""
+        return self.data.get(key, default)
+
+    @classmethod
+    def coerce(cls, result) -> "Frame":
+        """A :class:`Frame` from itself, a dict of data, or a tuple ``(data, readouts[, banner])``."""
+        if isinstance(result, Frame):
+            return result
+        if isinstance(result, Mapping):
+            return cls(dict(result))
+        if isinstance(result, tuple) and 2 <= len(result) <= 3:
+            return cls(dict(result[0]), dict(result[1]), *result[2:])
+        raise ValueError("The frame function must return a widgets.Frame, a dict of data "
+                         f"{{key: ...}}, or (data, readouts[, banner]); got {type(result).__name__}.")
+
+
+def _readout_cell(value) -> str:
+    if isinstance(value, Verdict):
+        return value.html()
+    if isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, bool):
+        return fmt(value)
+    return html.escape(str(value))
+
+
+def readout_table(readouts: Mapping, columns: int = 3) -> str:
+    """Readouts ``{name: value}`` as the compact HTML grid the explorers show."""
+    cells = "".join(f"<span style='color:#555'>{html.escape(str(name))}</span><b>{_readout_cell(value)}</b>"
+                    for name, value in readouts.items())
     return (f"<div style='display:grid;grid-template-columns:repeat({columns}, max-content max-content);"
             f"column-gap:10px;row-gap:2px;font-size:13px;line-height:1.35'>{cells}</div>")
-
-
-def _banner(ax):
-    """A red banner in the middle of ``ax``, hidden until a frame needs it."""
-    return ax.text(0.5, 0.5, "", transform=ax.transAxes, ha="center", va="center",
-                   fontsize=11, fontweight="bold", color="white", visible=False, zorder=10,
-                   bbox=dict(boxstyle="round", facecolor="#c62828", edgecolor="none", alpha=0.92))
-
-
-def _fixed_ylabel(ax, inches: float = 0.52) -> None:
-    """Put the y-label of ``ax`` a fixed distance left of the axes, whatever its tick labels."""
-    offset = mpl_transforms.ScaledTranslation(-inches, 0.0, ax.figure.dpi_scale_trans)
-    ax.yaxis.set_label_coords(0.0, 0.5, transform=ax.transAxes + offset)
-
-
-def _steady_axes(*axes) -> None:
-    """Tick labels and axis labels that keep their place while the limits change.
-
-    The live figure keeps the layout of its first draw, so the y-labels sit at
-    a fixed distance from the axes (wider tick labels, such as a minus sign,
-    do not push them out of the figure), tick labels use a ×10^n offset
-    instead of long numbers, and there are at most six ticks per axis.
-    """
-    for ax in axes:
-        _fixed_ylabel(ax)
-        if ax.get_yscale() == "linear":
-            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
-            ax.yaxis.set_major_locator(mpl_ticker.MaxNLocator(6))
-        if ax.get_xscale() == "linear":
-            ax.ticklabel_format(axis="x", style="sci", scilimits=(-3, 4), useMathText=True)
-            ax.xaxis.set_major_locator(mpl_ticker.MaxNLocator(6))
 
 
 def _short(text: str, length: int = 60) -> str:
     return text if len(text) < length else text[:length - 3] + "…"
 
 
-class SliderExplorer:
-    """Sliders, a readout panel and a live figure; subclasses compute and draw a frame."""
+def _columns_of(panels, columns: int | None) -> list[list]:
+    """Panels as columns: one panel, a list (split row-major into ``columns``), or a list of lists."""
+    from .panels import Panel
 
-    def _init_controls(self, params: Mapping, title: str) -> None:
+    if isinstance(panels, Panel):
+        return [[panels]]
+    panels = list(panels)
+    if panels and all(isinstance(column, (list, tuple)) for column in panels):
+        layout = [list(column) for column in panels]
+    else:
+        count = 1 if columns is None else columns
+        if int(count) != count or count < 1:
+            raise ValueError(f"columns must be a whole number >= 1, got {columns!r}.")
+        layout = [panels[j::int(count)] for j in range(int(count))]
+    flat = [panel for column in layout for panel in column]
+    if not flat or not all(isinstance(panel, Panel) for panel in flat):
+        raise ValueError("panels must be a widgets panel, a list of them, or a list of columns of them.")
+    if len(set(map(id, flat))) != len(flat):
+        raise ValueError("Each panel object can appear once; make a new one for each place.")
+    return [column for column in layout if column]
+
+
+class Explorer:
+    """Sliders, a readout table and a figure of panels that follow a frame function live.
+
+    Parameters
+    ----------
+    frames : callable
+        The frame function: called with the parameter values by name, returns
+        a :class:`Frame` (or what :meth:`Frame.coerce` accepts).
+    params : dict of str to Param or tuple
+        Slider range of each parameter, by the frame function's argument names.
+    panels : Panel, list of Panel, or list of lists of Panel
+        What the figure shows: one panel, a column of panels, or columns of
+        panels (each a list, top to bottom).
+    title : str, optional
+        Shown above the sliders.
+    columns : int, optional
+        With a flat list of panels: how many columns to spread it over, row by row.
+    figsize : tuple of float, optional
+        Figure size in inches; by default from the number of rows and columns.
+    readout_columns : int, optional
+        Readouts per row of the readout table.
+    renderer : callable, optional
+        ``renderer(figure, moving)`` returns an object with ``widget`` and
+        ``render()``; the default is :class:`~course_lib.widgets.live.LiveFigure`
+        (the benchmark passes a whole-figure redraw for comparison).
+
+    Attributes
+    ----------
+    sliders : dict of str to ipywidgets slider
+        One slider per parameter, by name.
+    panels : list of Panel
+        The panels, column by column.
+    figure : matplotlib.figure.Figure
+        The figure, built once and updated in place.
+    frame : Frame
+        The frame of the current slider positions.
+    widget : ipywidgets.VBox
+        The whole explorer; displaying the explorer displays it.
+    """
+
+    def __init__(self, frames: Callable[..., Frame], params: Mapping, panels, *, title: str = "",
+                 columns: int | None = None, figsize: tuple[float, float] | None = None,
+                 readout_columns: int = 3, renderer: Callable | None = None):
+        if not callable(frames):
+            raise ValueError("frames must be a function of the parameters that returns a widgets.Frame.")
         if not params:
             raise ValueError("params must name at least one parameter with its slider range.")
+        self.frames = frames
         self.params = {name: Param.coerce(spec) for name, spec in params.items()}
         self.title = title
-        self.readout = None
+        self.frame: Frame | None = None
+        self._readout_columns = int(readout_columns)
+        self._layout = _columns_of(panels, columns)
+        self.panels = [panel for column in self._layout for panel in column]
         self.sliders = {name: p.slider(name) for name, p in self.params.items()}
         self._readout_html = ipw.HTML()
-
-    def _init_layout(self, view) -> None:
+        self._build_figure(figsize, renderer or LiveFigure)
         for slider in self.sliders.values():
             slider.observe(self._on_change, names="value")
         header = [ipw.HTML(f"<b>{html.escape(self.title)}</b>")] if self.title else []
         controls = ipw.VBox(list(self.sliders.values()), layout=ipw.Layout(margin="0 24px 0 0"))
         top = ipw.HBox([controls, self._readout_html], layout=ipw.Layout(flex_flow="row wrap"))
-        self.widget = ipw.VBox(header + [top, view])
+        self.widget = ipw.VBox(header + [top, self._live.widget])
+        self.update()
+
+    # -- figure --------------------------------------------------------------------------
+
+    def _build_figure(self, figsize, renderer) -> None:
+        rows = max(sum(len(panel.heights) for panel in column) for column in self._layout)
+        if figsize is None:
+            figsize = (8.6 if len(self._layout) > 1 else 8.0, min(1.2 + 1.9 * rows, 7.0) if len(self._layout) == 1
+                       else min(1.0 + 2.0 * rows, 7.0))
+        self.figure = Figure(figsize=figsize, layout="constrained")
+        # Room between stacked axes for a ×10^n offset text, so each axes can be redrawn alone.
+        self.figure.get_layout_engine().set(hspace=0.07)
+        outer = self.figure.add_gridspec(1, len(self._layout))
+        moving = []
+        for j, column in enumerate(self._layout):
+            heights = [h for panel in column for h in panel.heights]
+            cells = outer[0, j].subgridspec(len(heights), 1, height_ratios=heights)
+            row = 0
+            for panel in column:
+                axes = [self.figure.add_subplot(cells[row + i, 0]) for i in range(len(panel.heights))]
+                moving += panel.build(axes)
+                row += len(panel.heights)
+        first_axes = self.panels[0].axes[0]
+        self.banner = first_axes.text(
+            0.5, 0.5, "", transform=first_axes.transAxes, ha="center", va="center", fontsize=11,
+            fontweight="bold", color="white", visible=False, zorder=10,
+            bbox=dict(boxstyle="round", facecolor="#c62828", edgecolor="none", alpha=0.92))
+        self._live = renderer(self.figure, moving + [self.banner])
+        if any(panel.needs_geometry for panel in self.panels) and hasattr(self._live, "settle_layout"):
+            # Panels that keep an equal aspect need the final axes geometry before their first frame.
+            self._live.settle_layout()
+
+    # -- one frame -----------------------------------------------------------------------
 
     @property
     def values(self) -> dict:
         """Current slider values by parameter name."""
         return {name: float(slider.value) for name, slider in self.sliders.items()}
 
-    def _on_change(self, _change) -> None:
-        self.update()
+    def evaluate(self, values: Mapping) -> Frame:
+        """The frame for parameter ``values``; an error of the model becomes a banner, not a traceback."""
+        try:
+            frame = Frame.coerce(self.frames(**values))
+        except FRAME_ERRORS as error:
+            frame = Frame({}, {"note": Verdict(str(error))}, str(error))
+        frame.values = dict(values)
+        return frame
 
     def update(self) -> None:
-        """Recompute for the current slider values and redraw: one frame.
-
-        Subclasses provide ``evaluate(values)`` returning ``(readout, *data)``,
-        ``_draw(readout, *data)`` and ``_readout_table(readout)``.
-        """
-        readout, *data = self._evaluate_frame(self.values)
-        self._draw(readout, *data)
-        self.readout = readout
-        self._readout_html.value = self._readout_table(readout)
-        self._render()
-
-    def _evaluate_frame(self, values: Mapping) -> tuple:
-        return self.evaluate(values)
-
-    def _render(self) -> None:
+        """Recompute for the current slider values and redraw: one frame."""
+        frame = self.evaluate(self.values)
+        for panel in self.panels:
+            note = panel.draw(frame)
+            if note and not frame.banner:
+                frame.banner = note
+        self.banner.set_text(_short(frame.banner))
+        self.banner.set_visible(bool(frame.banner))
+        self.frame = frame
+        self._readout_html.value = readout_table(frame.readouts, self._readout_columns)
         self._live.render()
+
+    def _on_change(self, _change) -> None:
+        self.update()
 
     def set(self, **values) -> None:
         """Move sliders to ``values`` (by parameter name), as a student would."""
@@ -186,12 +352,42 @@ class SliderExplorer:
                 raise ValueError(f"No slider named {name!r}; the sliders are {list(self.sliders)}.")
             self.sliders[name].value = value
 
-    def _shown_limits(self, ax, axis: str = "y"):
-        """The limits on screen, or None before the first frame (matplotlib's defaults)."""
-        if self.readout is None:
-            return None
-        return ax.get_ylim() if axis == "y" else ax.get_xlim()
+    # -- what the student sees -----------------------------------------------------------
+
+    @property
+    def readouts(self) -> dict:
+        """The readouts of the current frame, by name."""
+        return dict(self.frame.readouts)
+
+    @property
+    def lines(self) -> dict:
+        """Every panel's moving lines by name (``"y"``, ``"u"``, ``"L.magnitude"``, ``"poles"``, ...)."""
+        return {name: line for panel in self.panels for name, line in panel.lines.items()}
+
+    @property
+    def readout_html(self) -> str:
+        """The readout table as shown (HTML)."""
+        return self._readout_html.value
+
+    @property
+    def image(self) -> bytes:
+        """The figure as shown: the PNG bytes of the current frame."""
+        return self._live.widget.value
 
     def _ipython_display_(self):
         from IPython.display import display
         display(self.widget)
+
+
+def shown_limits(ax, axis: str, drawn: bool):
+    """The limits of ``ax`` on screen, or None before the first frame (matplotlib's defaults)."""
+    if not drawn:
+        return None
+    return ax.get_ylim() if axis == "y" else ax.get_xlim()
+
+
+def sequence_of(name: str, items, kind) -> tuple:
+    """``items`` as a tuple of ``kind`` (one item or a sequence), via ``kind.coerce``."""
+    if isinstance(items, (str, kind)) or not isinstance(items, Sequence):
+        items = (items,)
+    return tuple(kind.coerce(item) for item in items)

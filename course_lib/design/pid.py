@@ -1,4 +1,4 @@
-"""Controllers of the course, built as explicit state-space models.
+"""PID controllers, built as explicit state-space models.
 
 A controller takes the control error ``e = r - y`` and returns the plant input
 ``u``. Terms with a zero gain add no state, so a P controller has no integrator
@@ -10,7 +10,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from ._validate import finite, positive
+from .._validate import finite, positive
 
 __all__ = ["pid"]
 

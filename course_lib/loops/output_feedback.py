@@ -1,4 +1,4 @@
-"""The standard feedback loop of the course, assembled from plant and controller.
+"""Output feedback: the standard loop of the course, assembled from plant and controller.
 
 ::
 
@@ -19,28 +19,14 @@ move.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import control
 import numpy as np
 
-from . import analysis
+from ..analysis import signal_index
+from ._plant import plant_channels
+from .closed_loop import ClosedLoop
 
-__all__ = ["ClosedLoop", "close_loop", "loop_transfer"]
-
-
-def _index(system: control.StateSpace, kind: str, key) -> int:
-    """Position of an input or output given by name or index, with a clear error."""
-    names = system.input_labels if kind == "input" else system.output_labels
-    if isinstance(key, str):
-        if key not in names:
-            raise ValueError(
-                f"{system.name} has no {kind} named {key!r}; its {kind}s are {names}."
-            )
-        return names.index(key)
-    if isinstance(key, (int, np.integer)) and 0 <= key < len(names):
-        return int(key)
-    raise ValueError(f"{kind} must be one of {names} or an index below {len(names)}, got {key!r}.")
+__all__ = ["close_loop", "loop_transfer"]
 
 
 def _as_siso_ss(controller) -> control.StateSpace:
@@ -50,46 +36,6 @@ def _as_siso_ss(controller) -> control.StateSpace:
     if controller.ninputs != 1 or controller.noutputs != 1:
         raise ValueError("controller must have one input (the error e) and one output (u).")
     return controller
-
-
-@dataclass(frozen=True)
-class ClosedLoop:
-    """Closed loop with inputs ``(r, d)`` and outputs ``(y, u, e)``.
-
-    The state is the plant's state followed by the controller's.
-    """
-
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    states: tuple[str, ...]
-
-    inputs = ("r", "d")
-    outputs = ("y", "u", "e")
-
-    def poles(self) -> np.ndarray:
-        """Closed-loop poles (eigenvalues of ``A``)."""
-        return np.linalg.eigvals(self.A) if self.A.size else np.zeros(0, dtype=complex)
-
-    def is_stable(self) -> bool:
-        """Whether every closed-loop pole is in the open left half plane."""
-        return analysis.is_stable(self.poles())
-
-    def dc_gain(self) -> np.ndarray:
-        """Static gain from ``(r, d)`` to ``(y, u, e)``: ``D - C A^-1 B`` (3 x 2).
-
-        Meaningful for a stable loop, where it gives the steady state after steps.
-        """
-        if not self.A.size:
-            return self.D.copy()
-        return self.D - self.C @ np.linalg.solve(self.A, self.B)
-
-    def to_statespace(self) -> control.StateSpace:
-        """The closed loop as a named :class:`control.StateSpace`."""
-        return control.ss(self.A, self.B, self.C, self.D, states=list(self.states),
-                          inputs=list(self.inputs), outputs=list(self.outputs),
-                          name="closed_loop")
 
 
 def close_loop(plant: control.StateSpace, controller, control_input=0,
@@ -120,18 +66,9 @@ def close_loop(plant: control.StateSpace, controller, control_input=0,
         If a signal is unknown, or the loop has no solution because plant and
         controller feedthroughs cancel (``1 + Dc Dp = 0``).
     """
-    if not isinstance(plant, control.StateSpace):
-        raise ValueError(f"plant must be a control.StateSpace, got {type(plant).__name__}.")
+    p = plant_channels(plant, control_input, disturbance_input, output)
     controller = _as_siso_ss(controller)
-    iu = _index(plant, "input", control_input)
-    iy = _index(plant, "output", output)
-    Ap, Cp = plant.A, plant.C[iy:iy + 1, :]
-    Bu, Du = plant.B[:, iu:iu + 1], float(plant.D[iy, iu])
-    if disturbance_input is None:
-        Bd, Dd = np.zeros_like(Bu), 0.0
-    else:
-        idist = _index(plant, "input", disturbance_input)
-        Bd, Dd = plant.B[:, idist:idist + 1], float(plant.D[iy, idist])
+    Ap, Cp, Bu, Du, Bd, Dd = p.A, p.C, p.Bu, p.Du, p.Bd, p.Dd
     Ac, Bc, Cc, Dc = controller.A, controller.B, controller.C, float(controller.D[0, 0])
     npl, nc = Ap.shape[0], Ac.shape[0]
 
@@ -163,7 +100,7 @@ def close_loop(plant: control.StateSpace, controller, control_input=0,
         np.hstack([Ku_r, Ku_d]),
         np.hstack([Ke_r, Ke_d]),
     ])
-    states = tuple(plant.state_labels) + tuple(f"controller.{s}" for s in controller.state_labels)
+    states = p.states + tuple(f"controller.{s}" for s in controller.state_labels)
     return ClosedLoop(A, B, C, D, states)
 
 
@@ -186,8 +123,8 @@ def loop_transfer(plant: control.StateSpace, controller, control_input=0,
         State: the controller's, then the plant's.
     """
     controller = _as_siso_ss(controller)
-    iu = _index(plant, "input", control_input)
-    iy = _index(plant, "output", output)
+    iu = signal_index(plant, "input", control_input)
+    iy = signal_index(plant, "output", output)
     Ap, Bu = plant.A, plant.B[:, iu:iu + 1]
     Cp, Du = plant.C[iy:iy + 1, :], plant.D[iy:iy + 1, iu:iu + 1]
     Ac, Bc, Cc, Dc = controller.A, controller.B, controller.C, controller.D

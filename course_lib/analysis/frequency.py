@@ -1,11 +1,4 @@
-"""Analysis of linear systems: stability, step-response metrics, margins.
-
-These wrap python-control where it has the routine (``step_info``,
-``stability_margins``) and add what the course needs around it: a verdict on
-stability with a tolerance, metrics of a response that was simulated already
-(for example the part of a run before a disturbance arrives), and a fast
-frequency response on a fixed grid for the explorers.
-"""
+"""Frequency-domain analysis: frequency responses, Bode data, margins, Nyquist distances, Bode asymptotes."""
 
 from __future__ import annotations
 
@@ -14,116 +7,13 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from ._validate import finite
+from .._validate import finite
+from .poles import _poles_of
 
 __all__ = [
-    "StepMetrics",
-    "Margins",
-    "is_stable",
-    "step_metrics",
-    "loop_margins",
-    "frequency_response",
-    "magnitude_phase",
-    "format_poles",
-    "relative_degree",
-    "properness",
-    "BodeFactors",
-    "Harmonic",
-    "harmonic_fit",
+    "Margins", "loop_margins", "frequency_response", "system_response", "magnitude_phase",
+    "default_frequencies", "stability_margin", "BodeFactors", "Harmonic", "harmonic_fit",
 ]
-
-#: Real parts above ``-STABILITY_TOL`` count as not asymptotically stable.
-STABILITY_TOL = 1e-9
-
-
-def is_stable(poles, tol: float = STABILITY_TOL) -> bool:
-    """Whether all ``poles`` lie strictly in the left half plane.
-
-    Parameters
-    ----------
-    poles : array_like of complex, or control.LTI
-        Poles, or a system whose poles are taken.
-    tol : float, optional
-        A pole with real part above ``-tol`` counts as unstable (a pole on the
-        imaginary axis is not asymptotically stable).
-
-    Returns
-    -------
-    bool
-    """
-    if isinstance(poles, control.LTI):
-        poles = poles.poles()
-    poles = np.asarray(poles)
-    return bool(poles.size == 0 or np.all(poles.real < -tol))
-
-
-@dataclass(frozen=True)
-class StepMetrics:
-    """Numbers that describe a step response (times in s, overshoot in %).
-
-    ``settling_time`` is ``nan`` when the response has not entered and stayed in
-    the 2 % band by the end of the data; ``rise_time`` is ``nan`` when it never
-    reaches 90 % of the final value.
-    """
-
-    overshoot: float
-    rise_time: float
-    settling_time: float
-    peak: float
-    final_value: float
-    steady_state_error: float
-
-
-def step_metrics(t, y, final_value: float, reference: float | None = None,
-                 settling_band: float = 0.02) -> StepMetrics:
-    """Metrics of a simulated step response, measured against its final value.
-
-    Parameters
-    ----------
-    t : array_like
-        Time points in s, increasing, starting at the step.
-    y : array_like
-        Response at the time points.
-    final_value : float
-        The value the response settles to (for a stable loop, the DC gain times
-        the step size). The overshoot and the settling band refer to it.
-    reference : float, optional
-        The commanded value; the steady-state error is ``reference - final_value``.
-        Defaults to ``final_value`` (error 0).
-    settling_band : float, optional
-        Half-width of the settling band as a fraction of the step (0.02 = 2 %).
-
-    Returns
-    -------
-    StepMetrics
-    """
-    t = np.asarray(t, dtype=float)
-    y = np.asarray(y, dtype=float)
-    if t.shape != y.shape or t.ndim != 1 or t.size < 2:
-        raise ValueError("t and y must be 1-D arrays of the same length (at least 2 points).")
-    if reference is None:
-        reference = final_value
-    error = float(reference - final_value)
-    if not np.all(np.isfinite(y)):
-        nan = float("nan")
-        return StepMetrics(nan, nan, nan, nan, final_value, error)
-    step = final_value - y[0]
-    progress = (y - y[0]) / step if step != 0 else np.zeros_like(y)
-    if not np.any(progress >= 0.9):
-        # Never reaches 90 % of the step: no rise or settling time (step_info cannot say so).
-        nan = float("nan")
-        return StepMetrics(0.0, nan, nan, float(np.max(np.abs(y))), float(final_value), error)
-    info = control.step_info(y, timepts=t - t[0], final_output=final_value,
-                             SettlingTimeThreshold=settling_band)
-    settled = abs(y[-1] - final_value) <= settling_band * abs(step)
-    return StepMetrics(
-        overshoot=float(info["Overshoot"]),
-        rise_time=float(info["RiseTime"]),
-        settling_time=float(info["SettlingTime"]) if settled else float("nan"),
-        peak=float(info["Peak"]),
-        final_value=float(final_value),
-        steady_state_error=error,
-    )
 
 
 @dataclass(frozen=True)
@@ -240,117 +130,65 @@ def magnitude_phase(response, phase_window: tuple[float, float] = (-180.0, 180.0
     return np.clip(magnitude_db, -200.0, 200.0), phase_deg
 
 
-def format_poles(poles, digits: int = 3) -> str:
-    """Poles as text a student reads: real ones as numbers, complex pairs as ``a ± bj``.
+def system_response(system: control.LTI, omega) -> np.ndarray:
+    """Complex frequency response of a SISO python-control system at ``omega`` (rad/s).
 
-    Values are rounded to ``digits`` significant digits, and parts smaller
-    than 1e-9 of the largest pole (solver noise) and negative zeros print as
-    0, so the text is the same on every machine.
+    The same as :func:`frequency_response` of the system's state-space matrices,
+    for a transfer function too.
+    """
+    if not isinstance(system, control.LTI) or system.ninputs != 1 or system.noutputs != 1:
+        raise ValueError("system must be a python-control system with one input and one output.")
+    ss = system if isinstance(system, control.StateSpace) else control.ss(system)
+    return frequency_response(ss.A, ss.B, ss.C, ss.D, omega)
+
+
+def default_frequencies(poles, points: int = 500, decades: float = 2.0) -> np.ndarray:
+    """A logarithmic frequency grid in rad/s that shows every pole's break in a Bode plot.
+
+    From ``decades`` below the smallest non-zero pole magnitude to ``decades``
+    above the largest, on whole decades; 0.01 to 100 rad/s without such poles.
 
     Parameters
     ----------
-    poles : array_like of complex
-        The poles.
-    digits : int, optional
-        Significant digits.
+    poles : array_like of complex, or control.LTI
+        The poles (and zeros, if they should be inside too), or a system.
+    points : int, optional
+        Number of frequencies.
+    decades : float, optional
+        Margin below and above, in decades.
 
     Returns
     -------
-    str
-        For example ``"-0.8 ± 0.4j"`` or ``"-1, -1"``; ``"none"`` for no poles.
+    numpy.ndarray
     """
-    poles = np.atleast_1d(np.asarray(poles, dtype=complex))
-    # Parts below this are rounding noise of an eigenvalue solver (a pole at 0 computed as 1e-17).
-    noise = 1e-9 * max(1.0, float(np.max(np.abs(poles)))) if poles.size else 0.0
-
-    def number(value: float) -> str:
-        text = f"{value:.{digits}g}"
-        return "0" if abs(value) < noise or float(text) == 0.0 else text
-
-    shown = []
-    for pole in sorted(poles, key=lambda p: (-round(p.real, 9), -p.imag)):
-        if abs(pole.imag) <= noise:
-            shown.append(number(pole.real))
-        elif pole.imag > 0:
-            shown.append(f"{number(pole.real)} ± {number(pole.imag)}j")
-    return ", ".join(shown) if shown else "none"
+    magnitudes = np.abs(_poles_of(poles))
+    magnitudes = magnitudes[np.isfinite(magnitudes) & (magnitudes > 1e-9)]
+    if magnitudes.size == 0:
+        return np.logspace(-2.0, 2.0, points)
+    return np.logspace(np.floor(np.log10(magnitudes.min())) - decades,
+                       np.ceil(np.log10(magnitudes.max())) + decades, points)
 
 
-def _polynomials(system, den=None) -> tuple[np.ndarray, np.ndarray]:
-    """Numerator and denominator coefficients (highest power first) of a SISO system."""
-    if den is not None:
-        num = system
-    elif isinstance(system, control.TransferFunction):
-        if system.ninputs != 1 or system.noutputs != 1:
-            raise ValueError("system must have one input and one output (SISO).")
-        num, den = system.num[0][0], system.den[0][0]
-    elif isinstance(system, control.StateSpace):
-        if system.ninputs != 1 or system.noutputs != 1:
-            raise ValueError("system must have one input and one output (SISO).")
-        tf = control.ss2tf(system)
-        num, den = tf.num[0][0], tf.den[0][0]
-    else:
-        raise ValueError("system must be a python-control transfer function or state-space model, "
-                         "or the numerator coefficients followed by den=[...] (highest power first).")
+def stability_margin(loop_response) -> float:
+    """Smallest distance of the Nyquist curve ``L(j w)`` from the critical point -1.
 
-    def trimmed(name: str, coefficients) -> np.ndarray:
-        try:
-            coefficients = np.atleast_1d(np.asarray(coefficients, dtype=float))
-        except (TypeError, ValueError):
-            raise ValueError(f"The {name} must be a list of real coefficients, got {coefficients!r}.") from None
-        if coefficients.ndim != 1 or not np.all(np.isfinite(coefficients)):
-            raise ValueError(f"The {name} must be a flat list of finite coefficients, got {coefficients!r}.")
-        scale = np.max(np.abs(coefficients)) if coefficients.size else 0.0
-        if scale == 0.0:
-            raise ValueError(f"The {name} polynomial is zero.")
-        first = int(np.argmax(np.abs(coefficients) > 1e-12 * scale))
-        return coefficients[first:]
-
-    return trimmed("numerator", num), trimmed("denominator", den)
-
-
-def relative_degree(system, den=None) -> int:
-    """Relative degree ``r = n - m`` of a SISO transfer function (lecture iii).
-
-    ``n`` is the degree of the denominator (the number of poles), ``m`` that of
-    the numerator (the number of zeros). Leading coefficients that are zero
-    (or below 1e-12 of the largest) do not count.
+    It is the radius of the largest circle around -1 that the curve does not
+    enter, and the inverse of the peak sensitivity, ``1 / max |S(j w)|`` with
+    ``S = 1 / (1 + L)``: the larger, the more robust the loop.
 
     Parameters
     ----------
-    system : control.TransferFunction, control.StateSpace or array_like
-        The system; or its numerator coefficients (highest power of ``s``
-        first), with ``den`` given.
-    den : array_like, optional
-        Denominator coefficients, when ``system`` is a numerator.
+    loop_response : array_like of complex
+        ``L(j w)`` on a frequency grid (non-finite values are ignored).
 
     Returns
     -------
-    int
-
-    Examples
-    --------
-    >>> relative_degree([1.0], den=[2.0, 1.0])        # 1 / (2 s + 1)
-    1
+    float
+        ``nan`` when no value is finite.
     """
-    num, den = _polynomials(system, den)
-    return int((den.size - 1) - (num.size - 1))
-
-
-def properness(system, den=None) -> str:
-    """Whether a SISO transfer function is strictly proper, biproper or improper.
-
-    ``r = n - m > 0``: strictly proper (causal, zero gain at high frequency);
-    ``r = 0``: biproper (a feed-through, finite non-zero high-frequency gain);
-    ``r < 0``: improper (not causal, cannot be implemented). Arguments as for
-    :func:`relative_degree`.
-
-    Returns
-    -------
-    {"strictly proper", "biproper", "improper"}
-    """
-    r = relative_degree(system, den)
-    return "strictly proper" if r > 0 else "biproper" if r == 0 else "improper"
+    distance = np.abs(1.0 + np.asarray(loop_response, dtype=complex))
+    distance = distance[np.isfinite(distance)]
+    return float(distance.min()) if distance.size else float("nan")
 
 
 @dataclass(frozen=True)

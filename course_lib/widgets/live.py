@@ -111,6 +111,11 @@ class LiveFigure:
         self._show_moving(visible)
         self.axes_draws += len(changed)
 
+    def settle_layout(self) -> None:
+        """Lay the figure out now (one full draw), so that axes sizes are final before the first frame."""
+        if self._background is None:
+            self._draw_background()
+
     def render(self) -> None:
         """Draw the current state of the figure into the widget."""
         state = self._axes_state()

@@ -1,0 +1,30 @@
+"""Analysis of linear systems, by the question asked.
+
+These wrap python-control where it has the routine (``step_info``,
+``stability_margins``) and add what the course needs around it: verdicts with
+a tolerance, metrics of a response that was simulated already (for example the
+part of a run before a disturbance arrives), fast frequency responses on fixed
+grids for the explorers, and root-locus branches that can be drawn as lines.
+
+- :mod:`.poles` — stable / marginally stable / unstable, the dominant pole, poles as text
+- :mod:`.time` — step-response metrics, the time span that shows a response settle
+- :mod:`.frequency` — frequency responses, Bode data, margins, Nyquist distance, Bode asymptotes
+- :mod:`.structure` — channels of a MIMO model, static gain, relative degree, properness
+- :mod:`.locus` — the root locus over the gain
+"""
+
+from .frequency import (BodeFactors, Harmonic, Margins, default_frequencies, frequency_response,
+                        harmonic_fit, loop_margins, magnitude_phase, stability_margin, system_response)
+from .locus import RootLocus, closed_loop_poles, root_locus
+from .poles import STABILITY_TOL, DominantPole, dominant_pole, format_poles, is_stable, stability
+from .structure import channel, dc_gain, properness, relative_degree, signal_index
+from .time import StepMetrics, default_horizon, nice_ceiling, step_metrics
+
+__all__ = [
+    "STABILITY_TOL", "is_stable", "stability", "DominantPole", "dominant_pole", "format_poles",
+    "StepMetrics", "step_metrics", "default_horizon", "nice_ceiling",
+    "Margins", "loop_margins", "frequency_response", "system_response", "magnitude_phase",
+    "default_frequencies", "stability_margin", "BodeFactors", "Harmonic", "harmonic_fit",
+    "signal_index", "channel", "dc_gain", "relative_degree", "properness",
+    "RootLocus", "closed_loop_poles", "root_locus",
+]

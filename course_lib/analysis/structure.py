@@ -1,0 +1,178 @@
+"""Structure of a linear system: its channels, static gain, relative degree and properness."""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+__all__ = ["signal_index", "channel", "dc_gain", "relative_degree", "properness"]
+
+
+def signal_index(system: control.InputOutputSystem, kind: str, key) -> int:
+    """Position of an input or output of ``system`` given by name or index.
+
+    Parameters
+    ----------
+    system : control.InputOutputSystem
+        A system with named signals.
+    kind : {"input", "output"}
+        Which kind of signal.
+    key : str or int
+        The signal's name, or its index.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        Naming the signals the system has, when ``key`` is none of them.
+    """
+    if kind not in ("input", "output"):
+        raise ValueError(f"kind must be 'input' or 'output', got {kind!r}.")
+    names = list(system.input_labels if kind == "input" else system.output_labels)
+    if isinstance(key, str):
+        if key not in names:
+            raise ValueError(f"{system.name} has no {kind} named {key!r}; its {kind}s are {names}.")
+        return names.index(key)
+    if isinstance(key, (int, np.integer)) and not isinstance(key, bool) and 0 <= key < len(names):
+        return int(key)
+    raise ValueError(f"{kind} must be one of {names} or an index below {len(names)}, got {key!r}.")
+
+
+def channel(system: control.LTI, input=0, output=0) -> control.StateSpace:
+    """The single-input single-output channel ``input -> output`` of ``system`` as state space.
+
+    Parameters
+    ----------
+    system : control.LTI
+        A python-control transfer function or state-space model.
+    input, output : str or int, optional
+        The channel, by signal name or index.
+
+    Returns
+    -------
+    control.StateSpace
+        The same states as ``system`` (for a transfer function, a realization
+        of it), with the chosen input and output and their names.
+    """
+    if not isinstance(system, control.LTI):
+        raise ValueError(f"system must be a python-control system, got {type(system).__name__}.")
+    state_space = system if isinstance(system, control.StateSpace) else control.ss(system)
+    if state_space.ninputs == state_space.noutputs == 1:
+        return state_space
+    iu = signal_index(state_space, "input", input)
+    iy = signal_index(state_space, "output", output)
+    return control.ss(state_space.A, state_space.B[:, iu:iu + 1], state_space.C[iy:iy + 1, :],
+                      state_space.D[iy:iy + 1, iu:iu + 1], states=list(state_space.state_labels),
+                      inputs=[state_space.input_labels[iu]], outputs=[state_space.output_labels[iy]],
+                      name=state_space.name)
+
+
+def dc_gain(A, B, C, D) -> np.ndarray:
+    """Static gain ``D - C A^-1 B`` of ``x' = A x + B u, y = C x + D u``.
+
+    The steady state after unit steps of the inputs, for a stable system;
+    unlike :func:`control.dcgain` it takes plain matrices, which is what the
+    explorers and the closed loops hold.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(outputs, inputs)``.
+
+    Raises
+    ------
+    ValueError
+        When ``A`` is singular (a pole at 0: the static gain is infinite).
+    """
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    D = np.atleast_2d(np.asarray(D, dtype=float))
+    if A.size == 0:
+        return D.copy()
+    B = np.asarray(B, dtype=float).reshape(A.shape[0], -1)
+    C = np.asarray(C, dtype=float).reshape(-1, A.shape[0])
+    try:
+        return D - C @ np.linalg.solve(A, B)
+    except np.linalg.LinAlgError:
+        raise ValueError("The system has a pole at s = 0 (A is singular): its static gain is infinite.") from None
+
+
+def _polynomials(system, den=None) -> tuple[np.ndarray, np.ndarray]:
+    """Numerator and denominator coefficients (highest power first) of a SISO system."""
+    if den is not None:
+        num = system
+    elif isinstance(system, control.TransferFunction):
+        if system.ninputs != 1 or system.noutputs != 1:
+            raise ValueError("system must have one input and one output (SISO).")
+        num, den = system.num[0][0], system.den[0][0]
+    elif isinstance(system, control.StateSpace):
+        if system.ninputs != 1 or system.noutputs != 1:
+            raise ValueError("system must have one input and one output (SISO).")
+        tf = control.ss2tf(system)
+        num, den = tf.num[0][0], tf.den[0][0]
+    else:
+        raise ValueError("system must be a python-control transfer function or state-space model, "
+                         "or the numerator coefficients followed by den=[...] (highest power first).")
+
+    def trimmed(name: str, coefficients) -> np.ndarray:
+        try:
+            coefficients = np.atleast_1d(np.asarray(coefficients, dtype=float))
+        except (TypeError, ValueError):
+            raise ValueError(f"The {name} must be a list of real coefficients, got {coefficients!r}.") from None
+        if coefficients.ndim != 1 or not np.all(np.isfinite(coefficients)):
+            raise ValueError(f"The {name} must be a flat list of finite coefficients, got {coefficients!r}.")
+        scale = np.max(np.abs(coefficients)) if coefficients.size else 0.0
+        if scale == 0.0:
+            raise ValueError(f"The {name} polynomial is zero.")
+        first = int(np.argmax(np.abs(coefficients) > 1e-12 * scale))
+        return coefficients[first:]
+
+    return trimmed("numerator", num), trimmed("denominator", den)
+
+
+def relative_degree(system, den=None) -> int:
+    """Relative degree ``r = n - m`` of a SISO transfer function (lecture iii).
+
+    ``n`` is the degree of the denominator (the number of poles), ``m`` that of
+    the numerator (the number of zeros). Leading coefficients that are zero
+    (or below 1e-12 of the largest) do not count.
+
+    Parameters
+    ----------
+    system : control.TransferFunction, control.StateSpace or array_like
+        The system; or its numerator coefficients (highest power of ``s``
+        first), with ``den`` given.
+    den : array_like, optional
+        Denominator coefficients, when ``system`` is a numerator.
+
+    Returns
+    -------
+    int
+
+    Examples
+    --------
+    >>> relative_degree([1.0], den=[2.0, 1.0])        # 1 / (2 s + 1)
+    1
+    """
+    num, den = _polynomials(system, den)
+    return int((den.size - 1) - (num.size - 1))
+
+
+def properness(system, den=None) -> str:
+    """Whether a SISO transfer function is strictly proper, biproper or improper.
+
+    ``r = n - m > 0``: strictly proper (causal, zero gain at high frequency);
+    ``r = 0``: biproper (a feed-through, finite non-zero high-frequency gain);
+    ``r < 0``: improper (not causal, cannot be implemented). Arguments as for
+    :func:`relative_degree`.
+
+    Returns
+    -------
+    {"strictly proper", "biproper", "improper"}
+    """
+    r = relative_degree(system, den)
+    return "strictly proper" if r > 0 else "biproper" if r == 0 else "improper"
+
+

@@ -1,0 +1,107 @@
+"""Stability verdicts, dominant poles, default grids, channels, root locus and Nyquist distance."""
+
+import control
+import numpy as np
+import pytest
+
+from course_lib import analysis, models
+
+
+@pytest.mark.parametrize("poles, verdict", [
+    ([-1.0, -2.0 + 3.0j, -2.0 - 3.0j], "stable"),
+    ([], "stable"),
+    ([0.0, -1.0], "marginally stable"),
+    ([2.0j, -2.0j, -1.0], "marginally stable"),
+    ([0.0, 0.0], "unstable"),                     # a double integrator: the free response grows
+    ([1.0j, -1.0j, 1.0j, -1.0j], "unstable"),
+    ([0.1, -5.0], "unstable"),
+])
+def test_three_way_stability_verdict(poles, verdict):
+    assert analysis.stability(poles) == verdict
+
+
+def test_stability_of_an_eigenvalue_cluster_counts_it_as_repeated():
+    double_integrator = control.ss([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]])
+    assert analysis.stability(double_integrator) == "unstable"
+    assert analysis.stability(control.tf([1.0], [1.0, 0.0, 4.0])) == "marginally stable"
+
+
+def test_dominant_pole_has_the_damping_of_the_slowest_pair():
+    dominant = analysis.dominant_pole(control.tf([1.0], np.polymul([1.0, 10.0], [1.0, 1.2, 4.0])))
+    assert dominant.pole.imag > 0
+    assert dominant.zeta == pytest.approx(0.3) and dominant.omega_n == pytest.approx(2.0)
+    assert analysis.dominant_pole([]) is None
+    assert np.isnan(analysis.dominant_pole([0.0]).zeta)
+
+
+@pytest.mark.parametrize("poles, horizon", [
+    ([-1.0], 10.0),                          # 8 s rounded up to 1-2-5
+    ([-0.3, -30.0], 50.0),                   # 26.7 s
+    ([-0.01 + 10.0j, -0.01 - 10.0j], 20.0),  # 25 periods of 0.63 s = 15.7 s, not 800 s
+])
+def test_default_horizon(poles, horizon):
+    assert analysis.default_horizon(poles) == pytest.approx(horizon)
+    assert analysis.default_horizon([0.5]) is None
+
+
+def test_default_frequencies_span_the_poles_with_two_decades_each_side():
+    omega = analysis.default_frequencies(models.dc_motor().poles())
+    assert omega[0] == pytest.approx(10.0**-1) and omega[-1] == pytest.approx(10.0**6)
+    assert analysis.default_frequencies([0.0]).tolist() == np.logspace(-2, 2, 500).tolist()
+
+
+def test_dc_gain_and_channel_agree_with_python_control():
+    motor = models.dc_motor()
+    for u in ("u", "M_L"):
+        speed = analysis.channel(motor, u, "omega")
+        assert speed.input_labels == [u] and speed.output_labels == ["omega"]
+        assert analysis.dc_gain(speed.A, speed.B, speed.C, speed.D)[0, 0] == pytest.approx(
+            control.dcgain(motor[0, motor.input_labels.index(u)]), rel=1e-10)
+    with pytest.raises(ValueError, match="pole at s = 0"):
+        analysis.dc_gain([[0.0]], [[1.0]], [[1.0]], [[0.0]])
+    with pytest.raises(ValueError, match="no output named 'speed'"):
+        analysis.channel(motor, "u", "speed")
+    assert analysis.signal_index(motor, "input", 1) == 1
+    with pytest.raises(ValueError, match="index below 2"):
+        analysis.signal_index(motor, "input", True)
+
+
+LOOPS = [
+    control.tf([1.0], [1.0, 3.0, 2.0, 0.0]),
+    control.tf([1.0, 2.0], [1.0, 2.0, 5.0, 0.0]),
+    control.tf([2.0, 1.0], np.polymul([1.0, 1.0], [1.0, 0.4, 9.0])),
+]
+
+
+@pytest.mark.parametrize("loop", LOOPS)
+def test_root_locus_branches_are_the_closed_loop_poles_and_continuous(loop):
+    locus = analysis.root_locus(loop, points=300)
+    for row in (0, 100, 299):
+        gain = locus.gains[row]
+        expected = control.feedback(gain * loop, 1).poles() if gain > 0 else loop.poles()
+        np.testing.assert_allclose(np.sort_complex(locus.branches[row]), np.sort_complex(expected),
+                                   rtol=1e-6, atol=1e-6)
+    steps = np.abs(np.diff(locus.branches, axis=0))
+    reach = np.abs(locus.branches).max(axis=0)
+    assert np.all(steps.max(axis=0) < 0.25 * np.maximum(reach, 1.0)), "a branch jumps"
+    np.testing.assert_allclose(np.sort_complex(locus.open_loop_zeros), np.sort_complex(loop.zeros()), atol=1e-9)
+
+
+def test_root_locus_nearest_gain_and_closed_loop_poles():
+    loop = LOOPS[0]                              # 1 / (s (s + 1)(s + 2)): on the axis at k = 6, s = ±j√2
+    locus = analysis.root_locus(loop, gains=np.linspace(0.0, 12.0, 1201))
+    gain, poles = locus.nearest(1j * np.sqrt(2.0))
+    assert gain == pytest.approx(6.0, abs=0.02)
+    np.testing.assert_allclose(np.sort_complex(analysis.closed_loop_poles(loop, 6.0)),
+                               np.sort_complex([-3.0, 1j * np.sqrt(2), -1j * np.sqrt(2)]), atol=1e-9)
+    with pytest.raises(ValueError, match=">= 0"):
+        analysis.root_locus(loop, gains=[-1.0, 1.0])
+
+
+def test_stability_margin_is_the_inverse_peak_sensitivity():
+    loop = control.tf([4.0], [1.0, 2.0, 1.0, 0.0])
+    omega = np.logspace(-2, 2, 4000)
+    response = analysis.system_response(loop, omega)
+    peak_sensitivity = np.max(np.abs(1.0 / (1.0 + response)))
+    assert analysis.stability_margin(response) == pytest.approx(1.0 / peak_sensitivity)
+    assert np.isnan(analysis.stability_margin([np.nan]))
