@@ -98,7 +98,7 @@ def browser(lab_server):
 
 
 NOTEBOOK = ".jp-NotebookPanel:not(.lm-mod-hidden)"
-# An explorer's figure: an image widget (course_lib.live) or an ipympl canvas.
+# An explorer's figure: an image widget (course_lib.widgets.live) or an ipympl canvas.
 PLOT = "img.widget-image, .jupyter-matplotlib-canvas-div canvas"
 
 
@@ -226,5 +226,88 @@ def test_lab_runs_in_jupyterlab_and_its_explorers_redraw(lab_server, browser, no
         if timings:
             print(f"\n{notebook}: {len(explorers)} explorer(s); key press to changed pixels "
                   f"median {1e3 * statistics.median(timings):.0f} ms, max {1e3 * max(timings):.0f} ms")
+    finally:
+        page.close()
+
+
+# Arm a watch like ARM_WATCH, for an image, that records the moments of one move on the page's clock
+# (ms since the epoch, the clock the kernel's time.time() reads): the key press, the new image source
+# arriving, the image decoded, and the frame painted after it.
+ARM_STAGES = """([handle, plot]) => {
+    const now = () => performance.timeOrigin + performance.now();
+    const frame = () => new Promise(resolve => requestAnimationFrame(() => resolve()));
+    const stages = {};
+    handle.addEventListener('keydown', () => { stages.pressed = now(); }, {once: true, capture: true});
+    const arrived = new Promise(resolve => {
+        const observer = new MutationObserver(() => { stages.arrived = now(); observer.disconnect(); resolve(); });
+        observer.observe(plot, {attributes: true, attributeFilter: ['src']});
+    });
+    window.__courseLabsStages = (async () => {
+        await Promise.race([arrived, new Promise(resolve => setTimeout(resolve, 10000))]);
+        if (!stages.arrived) return null;
+        await plot.decode();
+        stages.decoded = now();
+        await frame();
+        stages.painted = now();
+        return stages;
+    })();
+}"""
+
+# Run code in the notebook's kernel and return what it printed.
+KERNEL_PRINT = """async (code) => {
+    const kernel = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+    const future = kernel.requestExecute({code, silent: false, store_history: false});
+    let text = '';
+    future.onIOPub = message => { if (message.header.msg_type === 'stream') text += message.content.text; };
+    await future.done;
+    return text;
+}"""
+
+LAST_UPDATE = ("import json as _j; from course_lib.widgets.testing import find_explorers as _f; "
+               "print(_j.dumps(max((e.timings for e in _f()), key=lambda t: t['started'])))")
+
+
+def test_where_the_time_of_a_slider_move_goes(lab_server, browser):
+    """The breakdown of key press to pixels, from the page's and the kernel's clocks (printed, not asserted)."""
+    import json
+
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    try:
+        page.goto(f"{lab_server}/lab/tree/01_introduction.ipynb?reset", wait_until="domcontentloaded")
+        page.wait_for_selector(NOTEBOOK, timeout=60_000)
+        _run_all_cells(page)
+        explorer = page.locator(f"{NOTEBOOK} .jp-OutputArea-output .widget-vbox:has(.noUi-handle)"
+                                f":has({PLOT})").last
+        explorer.scroll_into_view_if_needed()
+        plot = explorer.locator(PLOT).first
+        handle = explorer.locator(".noUi-handle").first
+        handle.focus()
+        parts = {name: [] for name in ("to kernel", "frame", "panels", "render", "encode", "to page",
+                                       "decode", "paint", "total")}
+        size = []
+        for key in ["ArrowRight", "ArrowLeft"] * 8:
+            page.evaluate(ARM_STAGES, [handle.element_handle(), plot.element_handle()])
+            handle.press(key)
+            stages = page.evaluate("() => window.__courseLabsStages")
+            assert stages, f"the plot did not change within 10 s of pressing {key}"
+            kernel = json.loads(page.evaluate(KERNEL_PRINT, LAST_UPDATE))
+            started = 1e3 * kernel["started"]
+            sent = 1e3 * kernel["sent"]
+            parts["to kernel"].append(started - stages["pressed"])
+            for name in ("frame", "panels", "render", "encode"):
+                parts[name].append(1e3 * kernel[name])
+            parts["to page"].append(stages["arrived"] - sent)
+            parts["decode"].append(stages["decoded"] - stages["arrived"])
+            parts["paint"].append(stages["painted"] - stages["decoded"])
+            parts["total"].append(stages["painted"] - stages["pressed"])
+            size.append(page.evaluate("async (img) => (await (await fetch(img.src)).blob()).size",
+                                      plot.element_handle()))
+            page.wait_for_timeout(150)
+        print("\nwhere a key press on lab 01's cruise explorer spends its time (median ms of 16 presses):")
+        for name, values in parts.items():
+            print(f"  {name:<10} {statistics.median(values):6.1f}")
+        print(f"  image size {statistics.median(size) / 1024:.0f} KiB")
+        # Both clocks are this machine's: an image cannot arrive before it was sent (1 ms of clock resolution).
+        assert min(parts["to page"]) > -2.0, "the page saw the image before the kernel sent it"
     finally:
         page.close()

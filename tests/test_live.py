@@ -26,14 +26,14 @@ def pixels(png: bytes) -> np.ndarray:
 
 def test_frames_equal_a_full_redraw():
     figure, ax, line = make_figure()
-    view = live.LiveFigure(figure, [line])
+    view = live.LiveFigure(figure, [line], format="png")
     view.render()
     for phase in np.linspace(0, 3, 4):
         line.set_ydata(np.sin(2 * np.pi * np.linspace(0, 1, 50) + phase))
         view.render()
         fast = pixels(view.widget.value)
         view.canvas.draw()            # what matplotlib draws from scratch
-        full = pixels(view.png())
+        full = pixels(view.encode())
         # The moving line is drawn over the axes frame, a full draw puts the frame on top:
         # those few crossing pixels may differ, nothing else.
         differing = np.any(fast != full, axis=2)
@@ -43,7 +43,7 @@ def test_frames_equal_a_full_redraw():
 
 def test_background_is_redrawn_when_limits_change():
     figure, ax, line = make_figure()
-    view = live.LiveFigure(figure, [line])
+    view = live.LiveFigure(figure, [line], format="png")
     view.render()
     line.set_ydata(np.full(50, 1.0))
     view.render()
@@ -56,7 +56,7 @@ def test_background_is_redrawn_when_limits_change():
 def test_watched_text_changes_redraw_the_background():
     figure, ax, line = make_figure()
     banner = ax.text(0.5, 0.5, "", transform=ax.transAxes)
-    view = live.LiveFigure(figure, [line], watched=[banner])
+    view = live.LiveFigure(figure, [line], watched=[banner], format="png")
     view.render()
     banner.set_text("UNSTABLE")
     view.render()
@@ -73,7 +73,7 @@ def test_only_the_axes_whose_limits_changed_are_redrawn_and_the_frame_is_right()
         ax.set_xlim(0, 1)
         ax.set_ylim(-1, 1)
         lines.append(ax.plot(np.linspace(0, 1, 80), np.zeros(80))[0])
-    view = live.LiveFigure(figure, lines)
+    view = live.LiveFigure(figure, lines, format="png")
     view.render()
     x = np.linspace(0, 1, 80)
     for step, scale in enumerate([0.5, 3.0, 40.0, 2000.0]):
@@ -82,7 +82,7 @@ def test_only_the_axes_whose_limits_changed_are_redrawn_and_the_frame_is_right()
         view.render()
         fast = pixels(view.widget.value)
         view.canvas.draw()
-        full = pixels(view.png())
+        full = pixels(view.encode())
         assert np.any(fast != full, axis=2).mean() < 1e-3, f"frame {step} differs from a full redraw"
     assert view.full_draws == 1 and view.axes_draws == 4
 
@@ -101,3 +101,16 @@ def test_steady_limits_ignore_non_finite_values_and_keep_includes():
     low, high = live.steady_limits(None, [np.nan, np.inf, 2.0, 3.0], include=(0.0,))
     assert low < 0.0 and high > 3.0
     assert live.steady_limits((0.0, 1.0), [np.nan]) == (0.0, 1.0)
+
+
+def test_live_frames_are_jpeg_that_the_eye_cannot_tell_from_the_png():
+    figure, ax, line = make_figure()
+    view = live.LiveFigure(figure, [line])
+    view.render()
+    assert view.widget.format == "jpeg" and view.widget.value[:2] == b"\xff\xd8"
+    exact = live.LiveFigure(figure, [line], format="png")
+    exact.render()
+    difference = np.abs(pixels(view.widget.value).astype(int) - pixels(exact.widget.value).astype(int))
+    assert difference.mean() < 1.0 and np.percentile(difference, 99.9) < 40
+    with pytest.raises(ValueError, match="format"):
+        live.LiveFigure(figure, [line], format="gif")

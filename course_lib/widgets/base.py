@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import html
 import math
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
@@ -254,6 +255,10 @@ class Explorer:
         The figure, built once and updated in place.
     frame : Frame
         The frame of the current slider positions.
+    timings : dict
+        Of the last update: ``started`` and ``sent`` (when the image went to the
+        widget; both s since the epoch) and the seconds spent computing the
+        frame, drawing the panels, rendering and encoding the image.
     widget : ipywidgets.VBox
         The whole explorer; displaying the explorer displays it.
     """
@@ -330,8 +335,14 @@ class Explorer:
         return frame
 
     def update(self) -> None:
-        """Recompute for the current slider values and redraw: one frame."""
+        """Recompute for the current slider values and redraw: one frame.
+
+        :attr:`timings` records when the frame started (seconds since the epoch,
+        the clock a browser can compare with) and how long each step took.
+        """
+        started, t0 = time.time(), time.perf_counter()
         frame = self.evaluate(self.values)
+        t1 = time.perf_counter()
         for panel in self.panels:
             note = panel.draw(frame)
             if note and not frame.banner:
@@ -340,7 +351,13 @@ class Explorer:
         self.banner.set_visible(bool(frame.banner))
         self.frame = frame
         self._readout_html.value = readout_table(frame.readouts, self._readout_columns)
+        t2 = time.perf_counter()
         self._live.render()
+        t3 = time.perf_counter()
+        encode = getattr(self._live, "last_encode", 0.0)
+        self.timings = {"started": started, "sent": getattr(self._live, "last_sent", started + t3 - t0),
+                        "frame": t1 - t0, "panels": t2 - t1, "render": t3 - t2 - encode, "encode": encode,
+                        "total": t3 - t0}
 
     def _on_change(self, _change) -> None:
         self.update()
