@@ -286,6 +286,13 @@ class Explorer:
         controls = ipw.VBox(list(self.sliders.values()), layout=ipw.Layout(margin="0 24px 0 0"))
         top = ipw.HBox([controls, self._readout_html], layout=ipw.Layout(flex_flow="row wrap"))
         self.widget = ipw.VBox(header + [top, self._live.widget])
+        if any(panel.needs_geometry for panel in self.panels) and hasattr(self._live, "settle_layout"):
+            # Equal-aspect panels need the final axes size: lay the figure out with the first
+            # frame's ticks and labels in place, then draw that frame again on the final geometry.
+            self.update(render=False)
+            self._live.settle_layout()
+            for panel in self.panels:
+                panel.forget_limits()
         self.update()
 
     # -- figure --------------------------------------------------------------------------
@@ -314,9 +321,6 @@ class Explorer:
             fontweight="bold", color="white", visible=False, zorder=10,
             bbox=dict(boxstyle="round", facecolor="#c62828", edgecolor="none", alpha=0.92))
         self._live = renderer(self.figure, moving + [self.banner])
-        if any(panel.needs_geometry for panel in self.panels) and hasattr(self._live, "settle_layout"):
-            # Panels that keep an equal aspect need the final axes geometry before their first frame.
-            self._live.settle_layout()
 
     # -- one frame -----------------------------------------------------------------------
 
@@ -334,7 +338,7 @@ class Explorer:
         frame.values = dict(values)
         return frame
 
-    def update(self) -> None:
+    def update(self, render: bool = True) -> None:
         """Recompute for the current slider values and redraw: one frame.
 
         :attr:`timings` records when the frame started (seconds since the epoch,
@@ -352,7 +356,8 @@ class Explorer:
         self.frame = frame
         self._readout_html.value = readout_table(frame.readouts, self._readout_columns)
         t2 = time.perf_counter()
-        self._live.render()
+        if render:
+            self._live.render()
         t3 = time.perf_counter()
         encode = getattr(self._live, "last_encode", 0.0)
         self.timings = {"started": started, "sent": getattr(self._live, "last_sent", started + t3 - t0),

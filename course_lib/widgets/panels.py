@@ -218,6 +218,10 @@ class Panel:
     def _draw(self, data) -> str | None:
         raise NotImplementedError
 
+    def forget_limits(self) -> None:
+        """Choose the next frame's limits afresh, as for the first frame."""
+        self._drawn = False
+
     def _limits(self, ax, axis: str = "y"):
         return shown_limits(ax, axis, self._drawn)
 
@@ -640,7 +644,7 @@ class PoleZeroPanel(Panel):
     def _build(self) -> None:
         ax = self.axes[0]
         _s_plane_axes(ax, self.title)
-        self.lines["region"] = ax.add_patch(PathPatch(MplPath(np.zeros((1, 2))), facecolor="C3", alpha=0.10,
+        self.lines["region"] = ax.add_patch(PathPatch(MplPath(np.zeros((1, 2))), facecolor="#c62828", alpha=0.08,
                                                       linewidth=0))
         self.lines["reference"], = ax.plot([], [], "x", color="0.6", markersize=8, markeredgewidth=1.5)
         self.lines["poles"], = ax.plot([], [], "x", color="C1", markersize=9, markeredgewidth=2)
