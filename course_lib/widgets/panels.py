@@ -790,11 +790,14 @@ class CurvesPanel(Panel):
         Values the vertical axis always shows (e.g. 0).
     title : str, optional
         Title of the axes.
+    xmargin : float, optional
+        Room on each side of the data on a linear horizontal axis, as a fraction of its span: 0 for
+        a time axis (the default), some for a phase portrait whose ends should not touch the frame.
     """
 
     def __init__(self, curves, ylabel: str = "", unit: str = "", xlabel: str = "time t in s",
                  xscale: str = "linear", xlim: tuple | None = None, ylim: tuple | None = None,
-                 include: tuple = (), title: str | None = None):
+                 include: tuple = (), title: str | None = None, xmargin: float = 0.0):
         super().__init__(key="")
         self.curves = sequence_of("curves", curves, Curve)
         if not self.curves:
@@ -804,6 +807,7 @@ class CurvesPanel(Panel):
         self.xlim = self._checked_limits("xlim", xlim)
         self.ylim = self._checked_limits("ylim", ylim)
         self.include = tuple(include)
+        self.xmargin = float(xmargin)
 
     def _checked_limits(self, name: str, limits):
         if limits is None:
@@ -853,8 +857,9 @@ class CurvesPanel(Panel):
             else:
                 finite_x = x_all[np.isfinite(x_all)]
                 if finite_x.size:
-                    # Time axes: the data span, fixed while it stays the same.
-                    ax.set_xlim(*steady_limits(current, finite_x, pad=0.0, grow=0.0, fill=0.9))
+                    # Time axes: the data span (with the margin asked for), fixed while it stays the same.
+                    ax.set_xlim(*steady_limits(current, finite_x, pad=self.xmargin, grow=self.xmargin,
+                                               fill=0.9))
         if self.ylim is None:
             ax.set_ylim(*steady_limits(self._limits(ax), y_all, include=self.include))
         self._drawn = True

@@ -1,0 +1,607 @@
+# ---
+# jupyter:
+#   jupytext:
+#     cell_metadata_filter: tags,grade,exercise,-all
+#     notebook_metadata_filter: kernelspec,jupytext,-jupytext.text_representation.jupytext_version
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Lab 04 — Transfer function analysis and state-space modeling
+#
+# *Feedback control systems for mechatronics and robotics*, lecture iv and hands-on session 4.
+#
+# **After this lab you can**
+#
+# - reduce a block diagram with the rules of block-diagram algebra, and check the result by connecting
+#   the blocks in Python;
+# - read closed-loop stability from the open loop $L(s)$: why $N + D$, not $D$, decides it, and what
+#   gain and phase margins measure;
+# - derive the control error of a loop with reference and disturbance, and its steady state with the
+#   final value theorem; predict it from the system type $N$ for steps, ramps and parabolas;
+# - write an $n$-th order ODE as $n$ first-order ones, $\dot x = A x + B u$, $y = C x + D u$;
+# - solve a state-space model: the matrix exponential, the state-transition matrix in time and Laplace
+#   domain, and the discrete-time solution every simulator uses;
+# - compute the transfer function of a state-space model, $G(s) = C (sE - A)^{-1} B + D$, and see why
+#   $A$ alone decides the poles;
+# - model and simulate the flexible joint in state space (hands-on session 4).
+#
+# Run the cells from top to bottom (**Run → Run All Cells**). Cells with sliders update as you drag.
+
+# %%
+import control
+import matplotlib.pyplot as plt
+import numpy as np
+import scipy.linalg
+import sympy as sp
+
+import course_lib
+from course_lib import analysis, loops, models, plots, sim, widgets
+from course_lib.checks import lab04
+
+course_lib.require("0.1")
+plots.use_course_style()
+# %matplotlib inline
+
+# %% [markdown]
+# ## 1 Block-diagram algebra
+#
+# A block diagram is a picture of equations: each block multiplies its input by a transfer function,
+# each summing junction adds signals with signs, a pick-off point copies a signal. Any diagram of LTI
+# blocks can be reduced to one transfer function by a handful of rules (the lecture's two slides of
+# diagrams):
+#
+# | rule | diagram | reduced |
+# |---|---|---|
+# | series | `u →[G1]→[G2]→ y` | $G_1 G_2$ |
+# | parallel | `u →[G1]→(+)→ y`, `u →[G2]↗` | $G_1 + G_2$ |
+# | feedback | `u →(+)→[G]→ y`, `y →[H]→(−)` back to the junction | $\dfrac{G}{1 + G H}$ |
+# | summing point moved ahead of a block | `(u →[G]) + v` | `(u + v/G) →[G]`: the moved input gets $1/G$ |
+# | pick-off point moved behind a block | `y = G u`, and `u` picked off | pick off `y` and pass it through $1/G$ |
+#
+# Each rule is an identity between transfer functions; python-control can check it. We connect the
+# blocks by signal name with `control.interconnect` — the way Simulink connects them by wires — and
+# compare the result with the hand-reduced transfer function at many frequencies.
+
+# %%
+G1 = control.tf([1.0], [1.0, 1.0], inputs="u", outputs="a", name="G1")
+G2 = control.tf([4.0], [1.0, 2.0], inputs="a", outputs="y", name="G2")
+H = control.tf([1.0], [0.1, 1.0], inputs="y", outputs="m", name="H")     # a sensor with a 0.1 s lag
+omega = np.logspace(-2, 3, 200)
+
+
+def same_transfer(connected, reduced) -> bool:
+    """Whether two SISO systems have the same frequency response on the grid ``omega``."""
+    return np.allclose(analysis.system_response(connected, omega), analysis.system_response(reduced, omega),
+                       rtol=1e-9, atol=1e-12)
+
+
+series = control.interconnect([G1, G2], inputs="u", outputs="y")
+G2_parallel = control.tf([4.0], [1.0, 2.0], inputs="u", outputs="b", name="G2p")
+G1_parallel = control.tf([1.0], [1.0, 1.0], inputs="u", outputs="a", name="G1p")
+parallel = control.interconnect([G1_parallel, G2_parallel, control.summing_junction(["a", "b"], "y")],
+                                inputs="u", outputs="y")
+error = control.summing_junction(["r", "-m"], "e")
+G_forward = control.tf([4.0], [1.0, 2.0], inputs="e", outputs="y", name="G")
+feedback = control.interconnect([error, G_forward, H], inputs="r", outputs="y")
+G = control.tf([4.0], [1.0, 2.0])
+Hs = control.tf([1.0], [0.1, 1.0])
+print("series   G1 G2        :", same_transfer(series, control.tf([1.0], [1.0, 1.0]) * G))
+print("parallel G1 + G2      :", same_transfer(parallel, control.tf([1.0], [1.0, 1.0]) + G))
+print("feedback G / (1 + G H):", same_transfer(feedback, G / (1 + G * Hs)))
+
+# %% [markdown]
+# Moving a summing point ahead of a block: $y = G u + v$ equals $y = G\,(u + v/G)$. The moved input is
+# filtered by $1/G$ — an improper transfer function here ($1/G = (s + 2)/4$ has a zero and no pole), which
+# is fine on paper but not as a block to simulate. Moving a pick-off point is the same identity read the
+# other way. We check both with the transfer functions themselves:
+
+# %%
+v_to_y_before = control.tf([1.0], [1.0])                 # v added behind the block: y = G u + v
+v_to_y_after = G * control.tf([1.0, 2.0], [4.0])          # v / G added ahead of it
+print("summing point moved ahead of G, v path:", same_transfer(v_to_y_before, control.minreal(v_to_y_after, verbose=False)))
+u_picked = control.tf([1.0], [1.0])                       # pick off u itself ...
+u_from_y = control.tf([1.0, 2.0], [4.0]) * G              # ... or pick off y and undo G
+print("pick-off point moved behind G, u path :", same_transfer(u_picked, control.minreal(u_from_y, verbose=False)))
+
+# %% [markdown]
+# ## 2 The open loop decides closed-loop stability
+#
+# With all blocks of the loop in series, the **open loop** is $L(s) = H_1(s) H_2(s) \cdots H_n(s)$ and,
+# with unity feedback, the closed loop is
+#
+# $$G(s) = \frac{L(s)}{1 + L(s)}, \qquad L(s) = \frac{N(s)}{D(s)} \;\Rightarrow\; G(s) = \frac{N(s)}{N(s) + D(s)}.$$
+#
+# The open loop has all the information about closed-loop stability — but not in its own
+# characteristic polynomial $D(s)$: the closed loop's poles are the roots of $N + D$. A stable open loop
+# can give an unstable closed loop, and an unstable open loop a stable one:
+
+# %%
+cases = {
+    "L = 10 / ((s+1)(s+2)(s+3))": control.tf([10.0], np.poly([-1.0, -2.0, -3.0])),
+    "L = 100 / ((s+1)(s+2)(s+3))": control.tf([100.0], np.poly([-1.0, -2.0, -3.0])),
+    "L = 4 / (s - 1)": control.tf([4.0], [1.0, -1.0]),
+}
+for name, L in cases.items():
+    N, D = L.num[0][0], L.den[0][0]
+    closed = np.roots(np.polyadd(N, D))
+    print(f"{name:28s} roots of D: {analysis.format_poles(np.roots(D)):22s} roots of N + D: "
+          f"{analysis.format_poles(closed):24s} -> closed loop {analysis.stability(closed)}")
+
+# %% [markdown]
+# How far a stable closed loop is from instability is read at two frequencies of $L(j\omega)$:
+#
+# - **gain margin** $GM = 1 / |L(j\omega_{180})|$ at the *phase crossover* $\omega_{180}$, where
+#   $\angle L = -180°$: the factor by which the gain may grow before the loop oscillates;
+# - **phase margin** $PM = \angle L(j\omega_c) + 180°$ at the *gain crossover* $\omega_c$, where
+#   $|L(j\omega)|$ first crosses 1 from above: the extra lag the loop tolerates.
+#
+# Both are marked on the Bode plot of $L = K / (s (s+1)(s+2))$ for a stable and an unstable gain
+# (`analysis.loop_margins` wraps `control.stability_margins`):
+
+# %%
+fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(7.5, 5.0), sharex=True)
+w = np.logspace(-2, 1.5, 600)
+for K, color in ((2.0, "C0"), (8.0, "C1")):
+    L = control.tf([K], [1.0, 3.0, 2.0, 0.0])
+    margins = analysis.loop_margins(L)
+    magnitude, phase = analysis.magnitude_phase(analysis.system_response(L, w), phase_window=(-360.0, 0.0))
+    ax_mag.semilogx(w, magnitude, color=color, label=f"K = {K:g}")
+    ax_phase.semilogx(w, phase, color=color)
+    ax_mag.plot([margins.phase_crossover], [-margins.gain_margin_db], "o", color=color)
+    ax_phase.plot([margins.gain_crossover], [margins.phase_margin - 180.0], "s", color=color)
+    closed = control.feedback(L, 1).poles()
+    print(f"K = {K:g}: GM = {margins.gain_margin_db:5.1f} dB at ω180 = {margins.phase_crossover:.3f} rad/s, "
+          f"PM = {margins.phase_margin:6.1f}° at ωc = {margins.gain_crossover:.3f} rad/s; "
+          f"closed loop {analysis.stability(closed)}")
+ax_mag.axhline(0.0, color="0.3", linewidth=0.9)
+ax_phase.axhline(-180.0, color="0.3", linewidth=0.9)
+plots.bode_axes(ax_mag, ax_phase, title="L = K / (s (s+1)(s+2)): margins (o gain, □ phase)")
+ax_mag.legend(loc="lower left")
+plt.show()
+
+# %% [markdown]
+# For $K = 2$ the margins are positive (the loop is stable: $K$ may triple, $GM = 9.5$ dB); for $K = 8$
+# they are negative: at $\omega_{180}$ the loop gain is already above 1, and the closed loop is unstable.
+# The critical gain is $K = 6$, where $\omega_{180} = \sqrt 2$ rad/s.
+
+# %% [markdown]
+# ## 3 The control error of the closed loop
+#
+# The lecture's loop has a controller $F$, a plant $G$, a sensor $H$ and a disturbance $Z$ at the plant's
+# input; the reference is $u$, the measurement $m$, the error $e = u - m$:
+#
+# ```
+#                Z
+#                ↓
+# u →(+)→ e →[F]→(+)→[G]→ y
+#     −↑                  │
+#      m ←──────[H]←──────┘
+# ```
+#
+# With $y = G\,(Z + F e)$ and $m = H y$:
+#
+# $$e = u - H G\,[Z + F e] \;\Rightarrow\; e\,(1 + H G F) = u - H G Z \;\Rightarrow\;
+#   e(s) = \frac{1}{1 + G_o(s)}\,u(s) - \frac{H(s) G(s)}{1 + G_o(s)}\,Z(s), \quad G_o = F G H.$$
+#
+# (The slide's third line is garbled in the source — a continued fraction $\frac{1}{1 - \frac{HG}{1 - \dots}}$
+# that does not follow from the line before; the lines above are the derivation.) The open loop $G_o$ is
+# to be shaped so that both terms are small. The **final value theorem** gives the steady state of each:
+#
+# $$e_{u,ss} = \lim_{s \to 0} s\,\frac{1}{1 + G_o(s)}\,u(s), \qquad
+#   e_{Z,ss} = \lim_{s \to 0} s\,\frac{-H(s) G(s)}{1 + G_o(s)}\,Z(s).$$
+#
+# For a P controller $F = 4$ on $G = 1/(s + 1)$ with the sensor $H = 1/(0.1 s + 1)$ and steps $u = 1/s$,
+# $Z = 0.5/s$: sympy evaluates the limits, a simulation of the loop confirms them.
+
+# %%
+s = sp.symbols("s")
+F_s, G_s, H_s = sp.Integer(4), 1 / (s + 1), 1 / (sp.Rational(1, 10) * s + 1)
+Go = F_s * G_s * H_s
+e_u_ss = sp.limit(s * 1 / (1 + Go) * (1 / s), s, 0)
+e_Z_ss = sp.limit(s * (-H_s * G_s) / (1 + Go) * (sp.Rational(1, 2) / s), s, 0)
+print(f"final value theorem: e_u,ss = {e_u_ss} = {float(e_u_ss):.3f}, e_Z,ss = {e_Z_ss} = {float(e_Z_ss):.3f}")
+
+plant = control.ss(control.tf([1.0], [1.0, 1.0]), inputs="v", outputs="y", name="G")   # v = Z + F e
+controller = control.ss(control.tf([4.0], [1.0]), inputs="e", outputs="f", name="F")
+sensor = control.ss(control.tf([1.0], [0.1, 1.0]), inputs="y", outputs="m", name="H")
+loop_FGH = control.interconnect(
+    [plant, controller, sensor, control.summing_junction(["u", "-m"], "e"),
+     control.summing_junction(["f", "Z"], "v")], inputs=["u", "Z"], outputs=["e", "y"])
+t_err = sim.time_grid(5.0, 501)
+e_both = sim.simulate(loop_FGH.A, loop_FGH.B, loop_FGH.C, loop_FGH.D, t_err,
+                      np.vstack([np.ones(t_err.size), np.full(t_err.size, 0.5)]))[0]
+print(f"simulated error at t = 5 s: {e_both[-1]:.3f} (the sum of both: {float(e_u_ss + e_Z_ss):.3f})")
+
+# %% [markdown]
+# ## 4 System type and the steady-state error table
+#
+# Near $s = 0$ an open loop behaves like $L(s) \approx K / s^N$, where $N$ is the number of free
+# integrators — the **system type** — and $K$ the gain of the time-constant form
+# $L(s) = \frac{K (b_m s^m + \dots + b_1 s + 1)}{s^N (a_n s^n + \dots + a_1 s + 1)}$. For a reference
+# $u(s) = c / s^{k+1}$ (step $k = 0$, $c = h$; ramp $k = 1$, $c = v$; parabola $u(t) = \frac a2 t^2$, $k = 2$,
+# $c = a$):
+#
+# $$e_{u,ss} = \lim_{s\to 0} \frac{c}{s^k\,(1 + K/s^N)}.$$
+#
+# | $e_{u,ss}$ | $N = 0$ | $N = 1$ | $N = 2$ |
+# |---|---|---|---|
+# | step ($h$) | $\frac{h}{1 + K}$ | 0 | 0 |
+# | ramp ($v$) | ∞ | $\frac{v}{K}$ | 0 |
+# | parabola ($a$) | ∞ | ∞ | $\frac{a}{K}$ |
+#
+# (The slide's table shows "8" for ∞ — the symbol was lost in the extraction.) We confirm every cell by
+# simulation with $L_N(s) = K\,\frac{(2 s + 1)^{[N = 2]}}{s^N (0.5 s + 1)}$ — type 2 needs the zero
+# $(2s + 1)$, or its closed loop $0.5 s^3 + s^2 + K$ would be unstable (no $s$ term). The error to a ramp
+# is the step response of $\frac{1}{1 + L}\cdot\frac{1}{s}$, to a parabola that of
+# $\frac{1}{1 + L}\cdot\frac{1}{s^2}$: exact on the simulation grid, whatever its step.
+
+# %%
+def type_loop(K: float, N: int) -> control.TransferFunction:
+    """The open loop of type N with gain K: K (2s + 1)^[N = 2] / (s^N (0.5 s + 1))."""
+    numerator = np.polymul([K], [2.0, 1.0]) if N == 2 else np.array([K])
+    return control.tf(numerator, np.polymul(np.r_[1.0, np.zeros(N)], [0.5, 1.0]))
+
+
+def error_responses(L, t, amplitudes=(1.0, 1.0, 1.0)) -> dict:
+    """e(t) for a step h, a ramp v t and a parabola a t^2/2 (amplitudes h, v, a) of the reference."""
+    sensitivity = control.feedback(1, L)                     # 1 / (1 + L)
+    errors = {}
+    for k, (name, c) in enumerate(zip(("step", "ramp", "parabola"), amplitudes)):
+        chain = control.ss(sensitivity * control.tf([1.0], np.r_[1.0, np.zeros(k)]))
+        errors[name] = sim.simulate(chain.A, chain.B, chain.C, chain.D, t, np.full(t.size, c))[0]
+    return errors
+
+
+K_type, t_type = 2.0, sim.time_grid(40.0, 2001)
+print(f"{'':10s}" + "".join(f"{'N = ' + str(N):>26s}" for N in range(3)))
+table = {N: error_responses(type_loop(K_type, N), t_type) for N in range(3)}
+formula = {("step", 0): 1 / (1 + K_type), ("ramp", 1): 1 / K_type, ("parabola", 2): 1 / K_type}
+for name, k in (("step", 0), ("ramp", 1), ("parabola", 2)):
+    cells = []
+    for N in range(3):
+        e = table[N][name]
+        if N < k:
+            cells.append(f"∞: grows {e[-1] - e[-401]:+.2f} in 8 s")
+        else:
+            expected = formula.get((name, N), 0.0)
+            cells.append(f"{e[-1] + 0.0:.4f} (table {expected:.4f})".replace("-0.0000", "0.0000"))
+    print(f"{name:10s}" + "".join(f"{cell:>26s}" for cell in cells))
+
+# %% [markdown]
+# With $K = 2$ the simulated errors at $t = 40$ s match the table, and the ∞ cells keep growing. In the
+# explorer, move the gain $K$ and the type $N$: a larger $K$ shrinks every finite error; each integrator
+# moves the finite error one row down (and the Bode plot of $L$ starts with another −20 dB/decade).
+
+# %% tags=["nbval-ignore-output"]
+t_explore = sim.time_grid(30.0, 601)
+omega_type = np.logspace(-2, 2, 300)
+
+
+def type_frame(K, N):
+    N = int(round(N))
+    L = type_loop(K, N)
+    poles = control.feedback(L, 1).poles()
+    stability = analysis.stability(poles)
+    errors = error_responses(L, t_explore)
+    rows = {"system type N": N, "closed loop": widgets.verdict_of_stability(stability)}
+    for name, k in (("step", 0), ("ramp", 1), ("parabola", 2)):
+        table_value = "∞" if N < k else widgets.fmt(1 / (1 + K) if N == 0 and k == 0 else (1 / K if N == k else 0.0))
+        rows[f"e_ss {name} (table)"] = table_value
+        rows[f"e(30 s) {name}"] = widgets.fmt(errors[name][-1]) if stability == "stable" else "—"
+    data = {name: widgets.TimeData(t_explore, {name: errors[name]}, include=(0.0,),
+                                   window=None if stability == "stable" else (-1.5, 2.5))
+            for name in errors}
+    data["frequency"] = widgets.FrequencyData(omega_type, {"L": analysis.system_response(L, omega_type)},
+                                              analysis.loop_margins(L))
+    return widgets.Frame(data, rows, "" if stability == "stable" else f"{stability.upper()} closed loop")
+
+
+widgets.Explorer(
+    type_frame,
+    {"K": widgets.Param(0.2, 20.0, 2.0, scale="log", label="gain K"),
+     "N": widgets.Param(0.0, 2.0, 1.0, steps=2, label="type N (integrators)")},
+    [[widgets.TimePanel([widgets.Curve("step", color="C0")], "e, step h = 1", key="step", legend="inside"),
+      widgets.TimePanel([widgets.Curve("ramp", color="C1")], "e, ramp v = 1", key="ramp", legend="inside"),
+      widgets.TimePanel([widgets.Curve("parabola", color="C2")], "e, parabola a = 1", key="parabola",
+                        legend="inside")],
+     [widgets.BodePanel(["L"], loop=True, title="open loop L")]],
+    title="System type: the control error to a step, a ramp and a parabola", figsize=(8.6, 5.4))
+
+# %% [markdown]
+# ## 5 State-space models
+#
+# A state-space model describes an LTI system of order $n$ — also one with several inputs and outputs —
+# by a vector of $n$ **state variables** and $n$ first-order differential equations. Any $n$-th order
+# ODE can be written so, and the matrix form is the same for modeling, analysis, estimation and design.
+#
+# **Example 12** (mass–spring–damper): $m \ddot y + d \dot y + k y = u$. With the states
+# $x_1 = y$, $x_2 = \dot y$:
+#
+# $$\dot x_1 = x_2, \qquad \dot x_2 = -\frac km x_1 - \frac dm x_2 + \frac 1m u
+#   \quad\Longrightarrow\quad
+#   \dot{\mathbf x} = \underbrace{\begin{pmatrix} 0 & 1 \\ -\frac km & -\frac dm \end{pmatrix}}_{A}\mathbf x
+#   + \underbrace{\begin{pmatrix} 0 \\ \frac 1m \end{pmatrix}}_{B} u, \qquad
+#   y = \underbrace{\begin{pmatrix} 1 & 0 \end{pmatrix}}_{C}\mathbf x.$$
+#
+# (The slide prints $B$ as a column of three entries, $0, 1, \frac1m$ — an extraction artefact; it has
+# two.) The slides give no numbers for Example 12; we use $m = 1$ kg, $d = 0.8$ N s/m, $k = 4$ N/m.
+
+# %%
+m12, d12, k12 = 1.0, 0.8, 4.0
+A12 = np.array([[0.0, 1.0], [-k12 / m12, -d12 / m12]])
+B12 = np.array([[0.0], [1.0 / m12]])
+C12 = np.array([[1.0, 0.0]])
+D12 = np.array([[0.0]])
+example12 = control.ss(A12, B12, C12, D12, states=["y", "y_dot"], inputs="u", outputs="y")
+print(f"A = {A12.tolist()}, B = {B12.ravel().tolist()}, C = {C12.ravel().tolist()}")
+print(f"eigenvalues of A: {analysis.format_poles(np.linalg.eigvals(A12))}; "
+      f"roots of m s² + d s + k: {analysis.format_poles(np.roots([m12, d12, k12]))}")
+
+# %% [markdown]
+# ### 5.1 The solution: homogeneous and particular
+#
+# A scalar system $\dot x = a x + b u$, $x(0_-) = x_0$, transforms to $s X - x_0 = a X + b U$, so
+# $X(s) = \frac{1}{s - a} x_0 + \frac{1}{s - a} b U(s)$ and, back in time,
+#
+# $$x(t) = \underbrace{e^{a t} x_0}_{\text{homogeneous (own dynamics)}} +
+#   \underbrace{\int_{0}^{t} e^{a (t - \tau)}\, b\, u(\tau)\, d\tau}_{\text{particular (excited)}}.$$
+#
+# The vector case has the same form with the **matrix exponential**, $\frac{d}{dt} e^{A t} = A e^{A t}$:
+#
+# $$\mathbf x(t) = e^{A t} \mathbf x_0 + \int_0^t e^{A (t - \tau)} B\, u(\tau)\, d\tau,
+#   \qquad e^{A t} = E + A t + A^2 \frac{t^2}{2!} + \dots = \sum_{k=0}^{\infty} A^k \frac{t^k}{k!}.$$
+#
+# The series converges for every $t$ — in exact arithmetic. In floating point its terms
+# $\|A t\|^k / k!$ first grow to about $e^{\|A t\|}$ before they shrink, and their sum must cancel down to
+# $\|e^{A t}\|$, which for a stable system decays. For large $\|A t\|$ the rounding errors of the big terms
+# swamp the result; that is why libraries compute $e^{A t}$ differently (`scipy.linalg.expm`:
+# scaling and squaring with a Padé approximant).
+
+# %%
+def expm_series(A, t: float, terms: int) -> np.ndarray:
+    """The power series of e^(A t), summed up to the term A^(terms-1) t^(terms-1) / (terms-1)!."""
+    term = np.eye(A.shape[0])
+    total = term.copy()
+    for k in range(1, terms):
+        term = term @ A * (t / k)
+        total = total + term
+    return total
+
+
+fig, ax = plt.subplots(figsize=(7.5, 3.4))
+term_counts = np.arange(1, 121)
+for t_value, color in ((1.0, "C0"), (10.0, "C1"), (30.0, "C3")):
+    exact = scipy.linalg.expm(A12 * t_value)
+    errors = [np.linalg.norm(expm_series(A12, t_value, n) - exact) / np.linalg.norm(exact) for n in term_counts]
+    ax.semilogy(term_counts, errors, color=color, label=f"t = {t_value:g} s (‖A t‖ = {np.linalg.norm(A12 * t_value, 2):.3g})")
+    print(f"t = {t_value:4.1f} s: the best the series does is a relative error of {min(errors):.1e} "
+          f"(summed to {term_counts[int(np.argmin(errors))]} term(s))")
+ax.set_xlabel("terms of the series")
+ax.set_ylabel("relative error against expm")
+ax.set_title("The power series of e^(At): fine for small ‖At‖, useless for large")
+ax.legend(loc="upper right")
+plt.show()
+
+# %% [markdown]
+# ### 5.2 The state-transition matrix, in time and in Laplace domain
+#
+# $\boldsymbol\phi(t) = e^{A t}$ — the **state-transition** (fundamental) matrix — appears in both parts of
+# the solution and carries the state from any time to any later one; for an initial time $t_0 \ne 0$,
+# $\mathbf x(t) = e^{A (t - t_0)} \mathbf x(t_0) + \int_{t_0}^t e^{A (t - \tau)} B u(\tau) d\tau$.
+# In Laplace domain, $s \mathbf X - \mathbf x_0 = A \mathbf X + B U$ gives
+# $(sE - A)\mathbf X = \mathbf x_0 + B U$ and, where $sE - A$ is non-singular,
+#
+# $$\mathbf X(s) = (sE - A)^{-1} \mathbf x_0 + (sE - A)^{-1} B\, U(s), \qquad
+#   \boldsymbol\phi(t) = \mathcal L^{-1}\{\boldsymbol\Phi(s)\}, \quad \boldsymbol\Phi(s) = (sE - A)^{-1}.$$
+#
+# sympy inverts $sE - A$ of Example 12 and transforms it back; the result equals `expm`:
+
+# %%
+s, t_sym = sp.symbols("s t", positive=True)
+A12_exact = sp.Matrix([[0, 1], [-sp.Rational(4), -sp.Rational(4, 5)]])   # m = 1, d = 0.8, k = 4 exactly
+Phi = (s * sp.eye(2) - A12_exact).inv().applyfunc(sp.factor)
+phi = Phi.applyfunc(lambda entry: sp.inverse_laplace_transform(sp.apart(entry, s), s, t_sym))
+print("Φ(s) =", Phi.tolist())
+print("φ11(t) =", sp.simplify(phi[0, 0]))
+phi_at = np.array(phi.subs(t_sym, 1.5).evalf(), dtype=float)
+print(f"φ(1.5 s) from sympy equals expm(A · 1.5 s): {np.allclose(phi_at, scipy.linalg.expm(A12 * 1.5), atol=1e-12)}")
+
+# %% [markdown]
+# ### 5.3 The discrete-time solution every simulator uses
+#
+# Over one step $T$ with the input held constant (zero-order hold), the solution formula from
+# $t_k = kT$ to $t_{k+1}$ is exact:
+#
+# $$\mathbf x_{k+1} = \underbrace{e^{A T}}_{A_d} \mathbf x_k + \underbrace{\int_0^T e^{A \tau} d\tau\, B}_{B_d} u_k,
+#   \qquad y_k = C \mathbf x_k + D u_k.$$
+#
+# Both matrices come from one exponential, $\exp\begin{pmatrix} A & B \\ 0 & 0 \end{pmatrix} T =
+# \begin{pmatrix} A_d & B_d \\ 0 & E \end{pmatrix}$, which works even when $A$ is singular. Ten lines
+# simulate Example 12; `control.forced_response` gives the same numbers for a step (an input that is
+# constant between the samples, so both are exact):
+
+# %%
+T = 0.05
+augmented = scipy.linalg.expm(np.block([[A12, B12], [np.zeros((1, 3))]]) * T)
+Ad, Bd = augmented[:2, :2], augmented[:2, 2:]
+t_zoh = np.arange(0.0, 15.0 + T / 2, T)
+u_zoh = np.ones(t_zoh.size)
+x = np.zeros(2)
+y_zoh = np.empty(t_zoh.size)
+for k_step in range(t_zoh.size):
+    y_zoh[k_step] = (C12 @ x + D12[0] * u_zoh[k_step])[0]
+    x = Ad @ x + Bd[:, 0] * u_zoh[k_step]
+reference_step = control.forced_response(example12, timepts=t_zoh, inputs=u_zoh).outputs
+print(f"largest difference to control.forced_response: {np.max(np.abs(y_zoh - reference_step)):.1e}")
+print(f"A_d equals control.c2d(..., 'zoh').A: {np.allclose(Ad, control.c2d(example12, T, 'zoh').A)}")
+
+# %% [markdown]
+# ### 5.4 From the state space to the transfer function
+#
+# With zero initial state, $\mathbf Y(s) = \big(C (sE - A)^{-1} B + D\big) U(s)$: the **transfer function
+# matrix** $G(s) = C \boldsymbol\Phi(s) B + D$. For one input and one output, with
+# $(sE - A)^{-1} = \operatorname{adj}(sE - A) / |sE - A|$,
+#
+# $$G(s) = \frac{\mathbf c^T \operatorname{adj}(sE - A)\, \mathbf b + d\, |sE - A|}{|sE - A|}.$$
+#
+# The denominator is the **characteristic polynomial** of $A$: the matrix $A$ alone decides the poles;
+# $B$, $C$ and $D$ only shape the numerator. For Example 12 with symbols:
+
+# %%
+m_s, d_s, k_s = sp.symbols("m d k", positive=True)
+A_sym = sp.Matrix([[0, 1], [-k_s / m_s, -d_s / m_s]])
+b_sym, c_sym = sp.Matrix([0, 1 / m_s]), sp.Matrix([[1, 0]])
+sE_A = s * sp.eye(2) - A_sym
+characteristic = sp.factor(sE_A.det())
+G_sym = sp.simplify((c_sym * sE_A.adjugate() * b_sym)[0, 0] / characteristic)
+print("adj(sE − A) =", sE_A.adjugate().tolist())
+print("|sE − A| =", characteristic, "  ->  G(s) =", G_sym)
+G_numeric = control.tf(*[np.array(sp.Poly(part.subs({m_s: m12, d_s: d12, k_s: k12}), s).all_coeffs(), dtype=float)
+                         for part in sp.fraction(sp.together(G_sym))])
+print(f"equals the transfer function of the matrices A, B, C, D: {same_transfer(G_numeric, example12)}")
+
+# %% [markdown]
+# ### 5.5 Explore Example 12
+#
+# Move mass, damping and stiffness. The step response and the Bode plot follow, the eigenvalues of $A$
+# move in the s-plane, and the **phase portrait** shows the free response from $\mathbf x_0 = (1, 0)$:
+# the state $(y, \dot y)$ spirals into the origin when the eigenvalues are complex, and creeps in along
+# a straight direction (an eigenvector) when they are real. With $d = 0$ it circles for ever.
+
+# %% tags=["nbval-ignore-output"]
+t_msd = sim.time_grid(20.0, 801)
+omega_msd = np.logspace(-1.5, 1.5, 300)
+
+
+def msd_frame(m, d, k):
+    A = np.array([[0.0, 1.0], [-k / m, -d / m]])
+    B = np.array([[0.0], [1.0 / m]])
+    poles = np.linalg.eigvals(A)
+    stability = analysis.stability(poles)
+    step = sim.simulate(A, B, [[1.0, 0.0]], [[0.0]], t_msd, np.ones(t_msd.size))[0]
+    free = sim.simulate(A, B, np.eye(2), np.zeros((2, 1)), t_msd, np.zeros(t_msd.size), x0=[1.0, 0.0])
+    dominant = analysis.dominant_pole(poles)
+    return widgets.Frame(
+        {"response": widgets.TimeData(t_msd, {"y": step, "final": np.full(t_msd.size, 1.0 / k)},
+                                      include=(0.0, 1.0 / k)),
+         "portrait": (free[0], free[1]), "start": ([1.0], [0.0]),
+         "frequency": widgets.FrequencyData(omega_msd, {"G": analysis.frequency_response(A, B, [[1.0, 0.0]],
+                                                                                           [[0.0]], omega_msd)}),
+         "poles": widgets.PoleZeroData(poles)},
+        {"eigenvalues": analysis.format_poles(poles), "system": widgets.verdict_of_stability(stability),
+         "ζ": widgets.fmt(dominant.zeta), "ω_n": widgets.fmt(np.sqrt(k / m), "rad/s"),
+         "static gain 1/k": widgets.fmt(1.0 / k, "m/N")},
+        "" if stability == "stable" else "undamped: the free response never dies out")
+
+
+widgets.Explorer(
+    msd_frame,
+    {"m": widgets.Param(0.1, 10.0, m12, scale="log", unit="kg"),
+     "d": widgets.Param(0.0, 10.0, d12, unit="N·s/m"),
+     "k": widgets.Param(0.5, 50.0, k12, scale="log", unit="N/m")},
+    [[widgets.TimePanel([widgets.Curve("final", "1/k", ":", color="0.35"), widgets.Curve("y", "step response y")],
+                        "position y", "m", legend="inside"),
+      widgets.CurvesPanel([widgets.Curve("portrait", "free response from (1, 0)"),
+                           widgets.Curve("start", style="o", color="C3")],
+                          "velocity ẏ", "m/s", xlabel="position y in m", include=(0.0,), xmargin=0.08)],
+     [widgets.BodePanel(["G"], title="Bode plot of G(s) = 1/(m s² + d s + k)", heights=(1.0, 0.8)),
+      widgets.PoleZeroPanel(title="eigenvalues of A")]],
+    title="Example 12: mass–spring–damper in state space", figsize=(8.6, 6.4))
+
+# %% [markdown]
+# ## 6 Hands-on session 4: the flexible joint in state space
+#
+# The fourth-order flexible joint of lecture ii (section 4.4 of lab 02):
+#
+# $$m \ddot\theta + d \dot\theta + K (\theta - q) = u, \qquad M \ddot q + D \dot q - K (\theta - q) = 0,$$
+#
+# with the drive-side angle $\theta$ (the torque $u$ acts there), the load angle $q$, and for task 2
+# $m = 1$, $M = 0.5$, $d = 10$, $D = 1$, $K = 1000$ (in `lab04.TASK`).
+#
+# ### Task 1 — the state-space model with $q$ as output
+#
+# Choose the states, write the four first-order equations, and define the matrices `A`, `B`, `C`, `D`
+# (numpy arrays) with the task's values. Say in a comment which state order you chose; any order is
+# right if the matrices match it.
+
+# %% exercise="04.task1" tags=["exercise"]
+# BEGIN SOLUTION
+m, M, d, D_load, K = lab04.TASK.m, lab04.TASK.M, lab04.TASK.d, lab04.TASK.D, lab04.TASK.K
+# states x = (theta, theta_dot, q, q_dot)
+A = np.array([[0.0, 1.0, 0.0, 0.0],
+              [-K / m, -d / m, K / m, 0.0],
+              [0.0, 0.0, 0.0, 1.0],
+              [K / M, 0.0, -K / M, -D_load / M]])
+B = np.array([[0.0], [1.0 / m], [0.0], [0.0]])
+C = np.array([[0.0, 0.0, 1.0, 0.0]])
+D = np.array([[0.0]])
+# END SOLUTION
+print(f"poles of A: {analysis.format_poles(np.linalg.eigvals(A))}")
+
+# %% grade={"id": "04.task1", "points": 4} tags=["check"]
+lab04.task1(A, B, C, D)
+
+# %% [markdown]
+# ### Task 2 — the step responses of $\dot\theta$ and $\dot q$
+#
+# Implement the model and simulate a unit torque step $u = 1$ N m from rest over at least 1 s. Store the
+# time grid in `t` and the two speeds in `theta_dot` and `q_dot` (arrays over `t`), and plot them. Any
+# simulator passes (`control.step_response`, `control.forced_response`, `sim.simulate`, your own
+# discretization of section 5.3) on a grid fine enough to show the oscillation (a few hundred points per
+# second).
+
+# %% exercise="04.task2" tags=["exercise"]
+# BEGIN SOLUTION
+speeds = control.ss(A, B, [[0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]], np.zeros((2, 1)))
+t = np.linspace(0.0, 1.0, 1001)
+response = control.step_response(speeds, timepts=t)
+theta_dot, q_dot = response.outputs[0, 0], response.outputs[1, 0]
+# END SOLUTION
+fig, ax = plt.subplots(figsize=(7.5, 3.4))
+ax.plot(t, theta_dot, label="drive side θ̇")
+ax.plot(t, q_dot, label="load side q̇")
+plots.time_axes(ax, "speed", "rad/s", "Task 2: the joint's speeds after a torque step u = 1 N m")
+ax.legend(loc="lower right")
+plt.show()
+
+# %% grade={"id": "04.task2", "points": 4} tags=["check"]
+lab04.task2(t, theta_dot, q_dot)
+
+# %% [markdown]
+# *Your answer (double-click to edit):* why do both speeds end at the same value, and which value is it
+# (from the equations, not the plot)? At what frequency do they oscillate at first, and why does the
+# load side lag the drive side?
+
+# %% [markdown]
+# The numbers behind the question, from the model (run after your answer):
+
+# %%
+joint = lab04.TASK.joint()
+resonance = np.sqrt(lab04.TASK.K * (lab04.TASK.m + lab04.TASK.M) / (lab04.TASK.m * lab04.TASK.M))
+oscillating = [p for p in joint.poles() if p.imag > 0][0]
+print(f"poles: {analysis.format_poles(joint.poles())}")
+print(f"undamped two-mass frequency √(K (m + M)/(m M)) = {resonance:.1f} rad/s; the complex pair "
+      f"oscillates at {oscillating.imag:.1f} rad/s and decays with {-oscillating.real:.1f} 1/s")
+
+# %% [markdown]
+# ## Key takeaways
+#
+# - Block diagrams reduce by a few rules (series, parallel, feedback, moved summing and pick-off points);
+#   connecting the blocks by name in Python checks any reduction.
+# - Closed-loop stability is decided by the roots of $N + D$, not by the open loop's own poles; gain and
+#   phase margin say how far the loop is from the edge.
+# - The error of a loop is $e = \frac{1}{1 + G_o} u - \frac{HG}{1 + G_o} Z$; the final value theorem and the
+#   system type $N$ give its steady state: each integrator in the loop removes the error of one more
+#   polynomial order of the reference.
+# - A state-space model is $n$ first-order equations $\dot x = A x + B u$, $y = C x + D u$; its solution is
+#   $e^{At} x_0$ plus a convolution with $e^{At} B$; simulators step it exactly with
+#   $A_d = e^{AT}$, $B_d = \int_0^T e^{A\tau} d\tau\, B$.
+# - $G(s) = C (sE - A)^{-1} B + D$: the poles are the eigenvalues of $A$.
