@@ -55,8 +55,8 @@ plots.use_course_style()
 #
 # A block diagram is a picture of equations: each block multiplies its input by a transfer function,
 # each summing junction adds signals with signs, a pick-off point copies a signal. Any diagram of LTI
-# blocks can be reduced to one transfer function by a handful of rules (the lecture's two slides of
-# diagrams):
+# blocks can be reduced to one transfer function by a handful of rules. (The lecture shows them on two
+# slides of diagrams, which are lost from the text we have; the table restates the standard rules.)
 #
 # | rule | diagram | reduced |
 # |---|---|---|
@@ -100,8 +100,9 @@ print("feedback G / (1 + G H):", same_transfer(feedback, G / (1 + G * Hs)))
 # %% [markdown]
 # Moving a summing point ahead of a block: $y = G u + v$ equals $y = G\,(u + v/G)$. The moved input is
 # filtered by $1/G$ — an improper transfer function here ($1/G = (s + 2)/4$ has a zero and no pole), which
-# is fine on paper but not as a block to simulate. Moving a pick-off point is the same identity read the
-# other way. We check both with the transfer functions themselves:
+# is fine on paper but not as a block to simulate, so it cannot be wired with `interconnect`. Moving a
+# pick-off point is the same identity read the other way. What is left to check is the identity on the
+# path of the moved signal, $G \cdot \frac1G = 1$:
 
 # %%
 v_to_y_before = control.tf([1.0], [1.0])                 # v added behind the block: y = G u + v
@@ -121,7 +122,10 @@ print("pick-off point moved behind G, u path :", same_transfer(u_picked, control
 #
 # The open loop has all the information about closed-loop stability — but not in its own
 # characteristic polynomial $D(s)$: the closed loop's poles are the roots of $N + D$. A stable open loop
-# can give an unstable closed loop, and an unstable open loop a stable one:
+# can give an unstable closed loop, and an unstable open loop a stable one. (One proviso: no unstable
+# pole of one block may be cancelled by a zero of another in $H_1 \cdots H_n$. The cancelled mode is then
+# missing from $L$ and from $N + D$, but still inside the loop: the loop is not *internally* stable.
+# Lecture v shows such a mode as one the input cannot reach or the output cannot see.)
 
 # %%
 cases = {
@@ -226,8 +230,9 @@ print(f"simulated error at t = 5 s: {e_both[-1]:.3f} (the sum of both: {float(e_
 # Near $s = 0$ an open loop behaves like $L(s) \approx K / s^N$, where $N$ is the number of free
 # integrators — the **system type** — and $K$ the gain of the time-constant form
 # $L(s) = \frac{K (b_m s^m + \dots + b_1 s + 1)}{s^N (a_n s^n + \dots + a_1 s + 1)}$. For a reference
-# $u(s) = c / s^{k+1}$ (step $k = 0$, $c = h$; ramp $k = 1$, $c = v$; parabola $u(t) = \frac a2 t^2$, $k = 2$,
-# $c = a$):
+# $u(s) = c / s^{k+1}$ — the step $u(t) = h$, $u(s) = h/s$ ($k = 0$); the ramp $u(t) = v t$, $u(s) = v/s^2$
+# ($k = 1$); the parabola $u(t) = \frac a2 t^2$, $u(s) = a/s^3$ ($k = 2$); in general $u(t) = c\,t^k / k!$,
+# $u(s) = c / s^{k+1}$:
 #
 # $$e_{u,ss} = \lim_{s\to 0} \frac{c}{s^k\,(1 + K/s^N)}.$$
 #
@@ -237,7 +242,9 @@ print(f"simulated error at t = 5 s: {e_both[-1]:.3f} (the sum of both: {float(e_
 # | ramp ($v$) | ∞ | $\frac{v}{K}$ | 0 |
 # | parabola ($a$) | ∞ | ∞ | $\frac{a}{K}$ |
 #
-# (The slide's table shows "8" for ∞ — the symbol was lost in the extraction.) We confirm every cell by
+# (In the slides' text the transforms read $h/2$, $v/r^2$, $a/3$ and $c\,t^k/t \Rightarrow c/c^{k+1}$, the
+# table's first cell $h/(l + K)$, its ∞ cells "8", and the time-constant form's denominator
+# $a_m s^n + a_m s^{n-1}$ — extraction errors; the lines above are the intended ones.) We confirm every cell by
 # simulation with $L_N(s) = K\,\frac{(2 s + 1)^{[N = 2]}}{s^N (0.5 s + 1)}$ — type 2 needs the zero
 # $(2s + 1)$, or its closed loop $0.5 s^3 + s^2 + K$ would be unstable (no $s$ term). The error to a ramp
 # is the step response of $\frac{1}{1 + L}\cdot\frac{1}{s}$, to a parabola that of
@@ -277,8 +284,9 @@ for name, k in (("step", 0), ("ramp", 1), ("parabola", 2)):
 
 # %% [markdown]
 # With $K = 2$ the simulated errors at $t = 40$ s match the table, and the ∞ cells keep growing. In the
-# explorer, move the gain $K$ and the type $N$: a larger $K$ shrinks every finite error; each integrator
-# moves the finite error one row down (and the Bode plot of $L$ starts with another −20 dB/decade).
+# explorer, move the gain $K$ and the type $N$: a larger $K$ shrinks every finite error — at the cost of
+# phase margin (at $K = 20$, $N = 2$ it is below 10°, and the error rings); each integrator moves the
+# finite error one row down, and the Bode plot of $L$ starts with another −20 dB/decade.
 
 # %% tags=["nbval-ignore-output"]
 t_explore = sim.time_grid(30.0, 601)
@@ -332,7 +340,9 @@ widgets.Explorer(
 #   y = \underbrace{\begin{pmatrix} 1 & 0 \end{pmatrix}}_{C}\mathbf x.$$
 #
 # (The slide prints $B$ as a column of three entries, $0, 1, \frac1m$ — an extraction artefact; it has
-# two.) The slides give no numbers for Example 12; we use $m = 1$ kg, $d = 0.8$ N s/m, $k = 4$ N/m.
+# two. It also writes the output as $y = \mathbf C^T \mathbf x$ with a column $\mathbf C$; we write the row $C$
+# directly, as python-control does.) The slides give no numbers for Example 12; we use $m = 1$ kg,
+# $d = 0.8$ N s/m, $k = 4$ N/m.
 
 # %%
 m12, d12, k12 = 1.0, 0.8, 4.0
@@ -359,11 +369,13 @@ print(f"eigenvalues of A: {analysis.format_poles(np.linalg.eigvals(A12))}; "
 # $$\mathbf x(t) = e^{A t} \mathbf x_0 + \int_0^t e^{A (t - \tau)} B\, u(\tau)\, d\tau,
 #   \qquad e^{A t} = E + A t + A^2 \frac{t^2}{2!} + \dots = \sum_{k=0}^{\infty} A^k \frac{t^k}{k!}.$$
 #
-# The series converges for every $t$ — in exact arithmetic. In floating point its terms
-# $\|A t\|^k / k!$ first grow to about $e^{\|A t\|}$ before they shrink, and their sum must cancel down to
-# $\|e^{A t}\|$, which for a stable system decays. For large $\|A t\|$ the rounding errors of the big terms
-# swamp the result; that is why libraries compute $e^{A t}$ differently (`scipy.linalg.expm`:
-# scaling and squaring with a Padé approximant).
+# The series converges for every $t$ — in exact arithmetic. In floating point its terms $A^k t^k / k!$
+# first grow — up to about $e^{\rho t} / \sqrt{2\pi \rho t}$ with $\rho$ the spectral radius of $A$ (at most
+# $e^{\|A t\|}$) — before they shrink, and their sum must cancel down to $\|e^{A t}\|$, which for a stable
+# system decays. Each big term carries a rounding error of about $10^{-16}$ of itself, and for large $t$
+# those errors swamp the result: the error stops falling near
+# $10^{-16} \cdot \max_k \|A^k t^k/k!\| \,/\, \|e^{At}\|$. That is why libraries compute $e^{A t}$ differently
+# (`scipy.linalg.expm`: scaling and squaring with a Padé approximant).
 
 # %%
 def expm_series(A, t: float, terms: int) -> np.ndarray:
@@ -377,13 +389,18 @@ def expm_series(A, t: float, terms: int) -> np.ndarray:
 
 
 fig, ax = plt.subplots(figsize=(7.5, 3.4))
-term_counts = np.arange(1, 121)
+term_counts = np.arange(1, 251)
 for t_value, color in ((1.0, "C0"), (10.0, "C1"), (30.0, "C3")):
     exact = scipy.linalg.expm(A12 * t_value)
     errors = [np.linalg.norm(expm_series(A12, t_value, n) - exact) / np.linalg.norm(exact) for n in term_counts]
     ax.semilogy(term_counts, errors, color=color, label=f"t = {t_value:g} s (‖A t‖ = {np.linalg.norm(A12 * t_value, 2):.3g})")
-    print(f"t = {t_value:4.1f} s: the best the series does is a relative error of {min(errors):.1e} "
-          f"(summed to {term_counts[int(np.argmin(errors))]} term(s))")
+    term, largest_term = np.eye(2), 1.0
+    for k in range(1, 250):                                   # the terms A^k t^k / k!, built as the series does
+        term = term @ A12 * (t_value / k)
+        largest_term = max(largest_term, np.linalg.norm(term))
+    print(f"t = {t_value:4.1f} s: error {errors[-1]:.1e} after 250 terms (least {min(errors):.1e}); largest term "
+          f"{largest_term:.1e}, ‖e^(At)‖ = {np.linalg.norm(exact):.1e}: rounding floor near "
+          f"{2.2e-16 * largest_term / np.linalg.norm(exact):.1e}")
 ax.set_xlabel("terms of the series")
 ax.set_ylabel("relative error against expm")
 ax.set_title("The power series of e^(At): fine for small ‖At‖, useless for large")
@@ -395,7 +412,8 @@ plt.show()
 #
 # $\boldsymbol\phi(t) = e^{A t}$ — the **state-transition** (fundamental) matrix — appears in both parts of
 # the solution and carries the state from any time to any later one; for an initial time $t_0 \ne 0$,
-# $\mathbf x(t) = e^{A (t - t_0)} \mathbf x(t_0) + \int_{t_0}^t e^{A (t - \tau)} B u(\tau) d\tau$.
+# $\mathbf x(t) = e^{A (t - t_0)} \mathbf x(t_0) + \int_{t_0}^t e^{A (t - \tau)} B u(\tau) d\tau$ (the slide's
+# left-hand side $\mathbf x(t - t_0)$ and its "$t' = t\,t_0$" are garbled: the time shift is $t' = t - t_0$).
 # In Laplace domain, $s \mathbf X - \mathbf x_0 = A \mathbf X + B U$ gives
 # $(sE - A)\mathbf X = \mathbf x_0 + B U$ and, where $sE - A$ is non-singular,
 #
@@ -415,7 +433,7 @@ phi_at = np.array(phi.subs(t_sym, 1.5).evalf(), dtype=float)
 print(f"φ(1.5 s) from sympy equals expm(A · 1.5 s): {np.allclose(phi_at, scipy.linalg.expm(A12 * 1.5), atol=1e-12)}")
 
 # %% [markdown]
-# ### 5.3 The discrete-time solution every simulator uses
+# ### 5.3 The exact discrete-time step of LTI simulators
 #
 # Over one step $T$ with the input held constant (zero-order hold), the solution formula from
 # $t_k = kT$ to $t_{k+1}$ is exact:
@@ -423,6 +441,8 @@ print(f"φ(1.5 s) from sympy equals expm(A · 1.5 s): {np.allclose(phi_at, scipy
 # $$\mathbf x_{k+1} = \underbrace{e^{A T}}_{A_d} \mathbf x_k + \underbrace{\int_0^T e^{A \tau} d\tau\, B}_{B_d} u_k,
 #   \qquad y_k = C \mathbf x_k + D u_k.$$
 #
+# LTI simulators such as `control.forced_response` (and MATLAB's `lsim` and `c2d`) step a model this way;
+# general ODE solvers (Runge–Kutta, Euler) approximate it instead.
 # Both matrices come from one exponential, $\exp\begin{pmatrix} A & B \\ 0 & 0 \end{pmatrix} T =
 # \begin{pmatrix} A_d & B_d \\ 0 & E \end{pmatrix}$, which works even when $A$ is singular. Ten lines
 # simulate Example 12; `control.forced_response` gives the same numbers for a step (an input that is
@@ -488,16 +508,16 @@ def msd_frame(m, d, k):
     stability = analysis.stability(poles)
     step = sim.simulate(A, B, [[1.0, 0.0]], [[0.0]], t_msd, np.ones(t_msd.size))[0]
     free = sim.simulate(A, B, np.eye(2), np.zeros((2, 1)), t_msd, np.zeros(t_msd.size), x0=[1.0, 0.0])
-    dominant = analysis.dominant_pole(poles)
     return widgets.Frame(
         {"response": widgets.TimeData(t_msd, {"y": step, "final": np.full(t_msd.size, 1.0 / k)},
                                       include=(0.0, 1.0 / k)),
-         "portrait": (free[0], free[1]), "start": ([1.0], [0.0]),
+         "portrait": (free[0], free[1]), "start": ([1.0], [0.0]), "equilibrium": ([0.0], [0.0]),
          "frequency": widgets.FrequencyData(omega_msd, {"G": analysis.frequency_response(A, B, [[1.0, 0.0]],
                                                                                            [[0.0]], omega_msd)}),
          "poles": widgets.PoleZeroData(poles)},
         {"eigenvalues": analysis.format_poles(poles), "system": widgets.verdict_of_stability(stability),
-         "ζ": widgets.fmt(dominant.zeta), "ω_n": widgets.fmt(np.sqrt(k / m), "rad/s"),
+         "ζ = d / (2√(k m))": widgets.fmt(d / (2.0 * np.sqrt(k * m)) + 0.0),
+         "ω_n": widgets.fmt(np.sqrt(k / m), "rad/s"),
          "static gain 1/k": widgets.fmt(1.0 / k, "m/N")},
         "" if stability == "stable" else "undamped: the free response never dies out")
 
@@ -510,7 +530,8 @@ widgets.Explorer(
     [[widgets.TimePanel([widgets.Curve("final", "1/k", ":", color="0.35"), widgets.Curve("y", "step response y")],
                         "position y", "m", legend="inside"),
       widgets.CurvesPanel([widgets.Curve("portrait", "free response from (1, 0)"),
-                           widgets.Curve("start", style="o", color="C3")],
+                           widgets.Curve("start", "x0", style="o", color="C3"),
+                           widgets.Curve("equilibrium", "equilibrium", style="+", color="0.2")],
                           "velocity ẏ", "m/s", xlabel="position y in m", include=(0.0,), xmargin=0.08)],
      [widgets.BodePanel(["G"], title="Bode plot of G(s) = 1/(m s² + d s + k)", heights=(1.0, 0.8)),
       widgets.PoleZeroPanel(title="eigenvalues of A")]],
@@ -528,35 +549,43 @@ widgets.Explorer(
 #
 # ### Task 1 — the state-space model with $q$ as output
 #
-# Choose the states, write the four first-order equations, and define the matrices `A`, `B`, `C`, `D`
-# (numpy arrays) with the task's values. Say in a comment which state order you chose; any order is
-# right if the matrices match it.
+# Choose the states, write the four first-order equations, and write them as a function
+# `joint_matrices(m, M, d, D, K)` that returns the matrices `(A, B, C, D)` (numpy arrays) for any parameter
+# values — the check tries the task's values and another joint. Say in a comment which state order you
+# chose; any order is right if the matrices match it. Mind the name clash: the slides call the load-side
+# damping $D$, like the feedthrough matrix — inside the function `D` is the damping; name the matrix
+# otherwise.
 
 # %% exercise="04.task1" tags=["exercise"]
 # BEGIN SOLUTION
-m, M, d, D_load, K = lab04.TASK.m, lab04.TASK.M, lab04.TASK.d, lab04.TASK.D, lab04.TASK.K
-# states x = (theta, theta_dot, q, q_dot)
-A = np.array([[0.0, 1.0, 0.0, 0.0],
-              [-K / m, -d / m, K / m, 0.0],
-              [0.0, 0.0, 0.0, 1.0],
-              [K / M, 0.0, -K / M, -D_load / M]])
-B = np.array([[0.0], [1.0 / m], [0.0], [0.0]])
-C = np.array([[0.0, 0.0, 1.0, 0.0]])
-D = np.array([[0.0]])
+def joint_matrices(m, M, d, D, K):
+    """The flexible joint with the states (theta, theta_dot, q, q_dot) and the output q."""
+    A = np.array([[0.0, 1.0, 0.0, 0.0],
+                  [-K / m, -d / m, K / m, 0.0],
+                  [0.0, 0.0, 0.0, 1.0],
+                  [K / M, 0.0, -K / M, -D / M]])
+    B = np.array([[0.0], [1.0 / m], [0.0], [0.0]])
+    C = np.array([[0.0, 0.0, 1.0, 0.0]])
+    feedthrough = np.array([[0.0]])
+    return A, B, C, feedthrough
 # END SOLUTION
+
+
+A, B, C, D = joint_matrices(**lab04.TASK.parameters())     # m = 1, M = 0.5, d = 10, D = 1, K = 1000
 print(f"poles of A: {analysis.format_poles(np.linalg.eigvals(A))}")
 
 # %% grade={"id": "04.task1", "points": 4} tags=["check"]
-lab04.task1(A, B, C, D)
+lab04.task1(joint_matrices)
 
 # %% [markdown]
 # ### Task 2 — the step responses of $\dot\theta$ and $\dot q$
 #
-# Implement the model and simulate a unit torque step $u = 1$ N m from rest over at least 1 s. Store the
-# time grid in `t` and the two speeds in `theta_dot` and `q_dot` (arrays over `t`), and plot them. Any
-# simulator passes (`control.step_response`, `control.forced_response`, `sim.simulate`, your own
-# discretization of section 5.3) on a grid fine enough to show the oscillation (a few hundred points per
-# second).
+# With the matrices `A, B, C, D` of the task's values (the cell above), simulate a unit torque step
+# $u = 1$ N m from rest over at least 1 s. Store the time grid in `t` and the two speeds in `theta_dot` and
+# `q_dot` (arrays over `t`), and plot them. Any simulator passes on a grid that shows the oscillation
+# (steps of at most 10 ms): `control.step_response`, `control.forced_response`, `sim.simulate`, the exact
+# step of section 5.3 — or your own fixed-step integrator, if its step is small enough (forward Euler
+# needs 0.5 ms or less here).
 
 # %% exercise="04.task2" tags=["exercise"]
 # BEGIN SOLUTION
@@ -587,9 +616,13 @@ lab04.task2(t, theta_dot, q_dot)
 joint = lab04.TASK.joint()
 resonance = np.sqrt(lab04.TASK.K * (lab04.TASK.m + lab04.TASK.M) / (lab04.TASK.m * lab04.TASK.M))
 oscillating = [p for p in joint.poles() if p.imag > 0][0]
+slow = max(p.real for p in joint.poles() if abs(p.imag) < 1e-9 and p.real < -1e-9)
 print(f"poles: {analysis.format_poles(joint.poles())}")
 print(f"undamped two-mass frequency √(K (m + M)/(m M)) = {resonance:.1f} rad/s; the complex pair "
-      f"oscillates at {oscillating.imag:.1f} rad/s and decays with {-oscillating.real:.1f} 1/s")
+      f"oscillates at {oscillating.imag:.1f} rad/s ({oscillating.imag / (2 * np.pi):.1f} Hz) and decays "
+      f"with {-oscillating.real:.2f} 1/s")
+print(f"final speed u/(d + D) = {lab04.TASK.final_speed():.4f} rad/s; at t = 1 s the model gives "
+      f"θ̇ = {theta_dot[-1]:.4f} and q̇ = {q_dot[-1]:.4f} rad/s, still closing in with the slow pole at {slow:.2f} 1/s")
 
 # %% [markdown]
 # ## Key takeaways
@@ -602,6 +635,6 @@ print(f"undamped two-mass frequency √(K (m + M)/(m M)) = {resonance:.1f} rad/s
 #   system type $N$ give its steady state: each integrator in the loop removes the error of one more
 #   polynomial order of the reference.
 # - A state-space model is $n$ first-order equations $\dot x = A x + B u$, $y = C x + D u$; its solution is
-#   $e^{At} x_0$ plus a convolution with $e^{At} B$; simulators step it exactly with
-#   $A_d = e^{AT}$, $B_d = \int_0^T e^{A\tau} d\tau\, B$.
+#   $e^{At} x_0$ plus a convolution with $e^{At} B$; with the input held between samples it steps exactly
+#   with $A_d = e^{AT}$, $B_d = \int_0^T e^{A\tau} d\tau\, B$ — what LTI simulators do.
 # - $G(s) = C (sE - A)^{-1} B + D$: the poles are the eigenvalues of $A$.

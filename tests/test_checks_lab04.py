@@ -8,67 +8,96 @@ from course_lib import models
 from course_lib.checks import CheckFailed, lab04
 
 TASK = lab04.TASK
-m, M, d, D, K = TASK.m, TASK.M, TASK.d, TASK.D, TASK.K
 
 
-def matrices(order="theta first", k_sign=1.0, divide=True, output="q", b_scale=1.0, swap_damping=False):
-    """The joint's matrices with the states (theta, theta_dot, q, q_dot), or planted mistakes."""
-    mm, MM = (m, M) if divide else (1.0, 1.0)
-    dd, DD = (D, d) if swap_damping else (d, D)
-    A = np.array([[0.0, 1.0, 0.0, 0.0],
-                  [-K / mm, -dd / mm, k_sign * K / mm, 0.0],
-                  [0.0, 0.0, 0.0, 1.0],
-                  [k_sign * K / MM, 0.0, -K / MM, -DD / MM]])
-    B = b_scale * np.array([[0.0], [1.0 / m], [0.0], [0.0]])
-    C = np.array([[0.0, 0.0, 1.0, 0.0]]) if output == "q" else np.array([[1.0, 0.0, 0.0, 0.0]])
-    if order == "q first":                                   # states (q, q_dot, theta, theta_dot)
-        P = np.eye(4)[[2, 3, 0, 1]]
-        A, B, C = P @ A @ P.T, P @ B, C @ P.T
-    return A, B, C, np.zeros((1, 1))
+def joint(order="theta first", k_sign=1.0, divide=(True, True), output="q", b_scale=1.0, swap_damping=False,
+          swap_inertia=False, feedthrough=0.0):
+    """A student's joint_matrices(m, M, d, D, K), right or with a planted mistake."""
+    def joint_matrices(m, M, d, D, K):
+        if swap_inertia:
+            m, M = M, m
+        mm = m if divide[0] else 1.0
+        MM = M if divide[1] else 1.0
+        dd, DD = (D, d) if swap_damping else (d, D)
+        A = np.array([[0.0, 1.0, 0.0, 0.0],
+                      [-K / mm, -dd / mm, k_sign * K / mm, 0.0],
+                      [0.0, 0.0, 0.0, 1.0],
+                      [k_sign * K / MM, 0.0, -K / MM, -DD / MM]])
+        B = b_scale * np.array([[0.0], [1.0 / mm], [0.0], [0.0]])
+        C = np.array([[0.0, 0.0, 1.0, 0.0]]) if output == "q" else np.array([[1.0, 0.0, 0.0, 0.0]])
+        if order == "q first":                                   # states (q, q_dot, theta, theta_dot)
+            P = np.eye(4)[[2, 3, 0, 1]]
+            A, B, C = P @ A @ P.T, P @ B, C @ P.T
+        return A, B, C, np.array([[feedthrough]])
+    return joint_matrices
 
 
-@pytest.mark.parametrize("answer", [
-    matrices(),
-    matrices(order="q first"),
-    tuple(np.asarray(X).tolist() for X in matrices()),                   # nested lists
-    (lambda s: (s.A, s.B, s.C, s.D))(models.flexible_joint()),           # the library's model
-    (lambda s: (s.A, s.B, s.C, s.D))(control.ss(control.ss2tf(models.flexible_joint()))),  # another realization
-    (matrices()[0], matrices()[1].ravel(), matrices()[2].ravel(), 0.0),  # flat B, C and a number for D
-])
+def from_library(m, M, d, D, K):
+    system = models.flexible_joint(m=m, M=M, d=d, D=D, K=K)
+    return system.A, system.B, system.C, system.D
+
+
+def from_transfer_function(m, M, d, D, K):
+    """Another realization: through the transfer function and back."""
+    system = control.ss(control.ss2tf(models.flexible_joint(m=m, M=M, d=d, D=D, K=K)))
+    return system.A, system.B, system.C, system.D
+
+
+def as_lists(m, M, d, D, K):
+    A, B, C, _ = joint()(m, M, d, D, K)
+    return A.tolist(), B.ravel().tolist(), C.ravel().tolist(), 0.0
+
+
+@pytest.mark.parametrize("answer", [joint(), joint(order="q first"), from_library, from_transfer_function, as_lists])
 def test_task1_accepts_every_correct_realization(answer, capsys):
-    lab04.task1(*answer)
+    lab04.task1(answer)
     assert capsys.readouterr().out.startswith("✅")
 
 
 @pytest.mark.parametrize("answer, words", [
-    (matrices(k_sign=-1.0), "coupling terms"),       # q -> -q: the same poles, the response negated
-    (matrices(divide=False), "not divided by the inertias"),
-    (matrices(output="theta"), "load angle q"),
-    (matrices(swap_damping=True), "dampings are swapped"),
-    ((np.diag([-1.0, -2.0, -3.0, -4.0]), matrices()[1], matrices()[2], [[0.0]]), "each coefficient"),
-    (matrices(b_scale=-1.0), "sign of u"),
-    (matrices(b_scale=2.0), "u/m"),
-    ((matrices()[0], matrices()[1], matrices()[2], [[1.0]]), "D should be 0"),
-    ((np.eye(2), [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]]), "four states"),
-    ((matrices()[0], matrices()[1], [[0.0, 1.0]], [[0.0]]), "C 1 x 4"),
-    (("A", "B", "C", "D"), "arrays"),
+    (joint(k_sign=-1.0), "coupling terms"),          # q -> -q: the same poles, the response negated
+    (joint(divide=(False, False)), "not divided by the inertias"),
+    (joint(divide=(False, True)), "not divided by m"),       # passes with m = 1; the second joint shows it
+    (joint(divide=(True, False)), "not divided by (M|the inertias)"),    # with m = 1 both read the same
+    (joint(output="theta"), "load angle q"),
+    (joint(swap_damping=True), "inertias or the dampings are swapped"),
+    (joint(swap_inertia=True), "inertias or the dampings are swapped"),
+    (joint(b_scale=-1.0), "sign of u"),
+    (joint(b_scale=2.0), "u/m"),
+    (joint(feedthrough=1.0), "D should be 0"),
+    (lambda m, M, d, D, K: (np.eye(2), [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]]), "four states"),
+    (lambda m, M, d, D, K: (joint()(m, M, d, D, K)[0], [[0.0], [1.0], [0.0], [0.0]], [[0.0, 1.0]], [[0.0]]), "C 1 x 4"),
+    (lambda m, M, d, D, K: ("A", "B", "C", "D"), "arrays"),
+    (lambda m, M, d, D, K: (np.diag([-1.0, -2.0, -3.0, -4.0]), [[1.0]] * 4, [[1.0] * 4], [[0.0]]), "each coefficient"),
+    (lambda m, M, d, D, K: np.linalg.eig(joint()(m, M, d, D, K)[0]), "four matrices"),
+    (lambda m, M, d, D, K: 1 / 0, "ZeroDivisionError"),
+    (np.eye(4), "should be a function"),
 ])
 def test_task1_names_the_usual_mistakes(answer, words, capsys):
     with pytest.raises(CheckFailed, match=words):
-        lab04.task1(*answer)
+        lab04.task1(answer)
     assert capsys.readouterr().out.startswith("❌")
 
 
-def _speeds(t, step=1.0, damping_d=d):
-    joint = models.flexible_joint(m=m, M=M, d=damping_d, D=D, K=K)
-    speeds = control.ss(joint.A, joint.B, [[0, 1, 0, 0], [0, 0, 0, 1]], np.zeros((2, 1)))
+def test_task1_refuses_a_complex_modal_realization_with_a_sentence():
+    def modal(m, M, d, D, K):
+        system = models.flexible_joint(m=m, M=M, d=d, D=D, K=K)
+        values, vectors = np.linalg.eig(system.A)
+        return np.diag(values), np.linalg.solve(vectors, system.B), system.C @ vectors, system.D
+    with pytest.raises(CheckFailed, match="should be real"):
+        lab04.task1(modal)
+
+
+def _speeds(t, step=1.0, damping_D=TASK.D):
+    system = models.flexible_joint(m=TASK.m, M=TASK.M, d=TASK.d, D=damping_D, K=TASK.K)
+    speeds = control.ss(system.A, system.B, [[0, 1, 0, 0], [0, 0, 0, 1]], np.zeros((2, 1)))
     y = control.forced_response(speeds, timepts=t, inputs=np.full(t.size, step)).outputs
     return y[0], y[1]
 
 
 def _euler(t):
-    """A student's own forward-Euler discretization on a fine grid."""
-    A, B, _, _ = matrices()
+    """A student's own forward-Euler discretization, stepped on the grid t."""
+    A, B, _, _ = joint()(**TASK.parameters())
     x = np.zeros(4)
     out = np.empty((2, t.size))
     for k in range(t.size):
@@ -78,19 +107,38 @@ def _euler(t):
     return out
 
 
-@pytest.mark.parametrize("t", [np.linspace(0.0, 1.0, 1001), np.linspace(0.0, 2.0, 801)])
-def test_task2_accepts_any_simulator_on_a_fine_grid(t, capsys):
-    lab04.task2(t, *_speeds(t))
-    t_fine = np.linspace(0.0, 1.0, 20001)
-    lab04.task2(t_fine, *_euler(t_fine))
-    assert capsys.readouterr().out.count("✅") == 2
+def _rk4(t):
+    A, B, _, _ = joint()(**TASK.parameters())
+    f = lambda x: A @ x + B[:, 0]
+    x, out = np.zeros(4), np.empty((2, t.size))
+    for k in range(t.size):
+        out[:, k] = x[1], x[3]
+        if k + 1 < t.size:
+            h = t[k + 1] - t[k]
+            k1 = f(x); k2 = f(x + h / 2 * k1); k3 = f(x + h / 2 * k2); k4 = f(x + h * k3)
+            x = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return out
+
+
+@pytest.mark.parametrize("t, simulate", [
+    (np.linspace(0.0, 1.0, 1001), _speeds),
+    (np.linspace(0.0, 2.0, 801), _speeds),
+    (np.linspace(0.0, 1.0, 2001), _euler),            # forward Euler at 0.5 ms: within 3 %
+    (np.linspace(0.0, 1.0, 301), _rk4),
+])
+def test_task2_accepts_any_simulator_on_a_fine_grid(t, simulate, capsys):
+    lab04.task2(t, *simulate(t))
+    assert capsys.readouterr().out.startswith("✅")
 
 
 @pytest.mark.parametrize("make, words", [
     (lambda t: _speeds(t)[::-1], "swapped"),
-    (lambda t: _speeds(t, step=2.0), "factor"),
-    (lambda t: _speeds(t, damping_d=1.0), "differs"),
+    (lambda t: _speeds(t, step=2.0), "u/\\(d \\+ D\\)"),
+    (lambda t: _speeds(t, damping_D=0.0), "u/\\(d \\+ D\\)"),
+    (lambda t: (-_speeds(t)[0], -_speeds(t)[1]), "wrong sign"),
     (lambda t: (np.cumsum(_speeds(t)[0]) * (t[1] - t[0]), _speeds(t)[1]), "speed"),   # an angle, not a speed
+    (lambda t: _euler(t) * 1.06, "smaller step|exact method"),
+    (_euler, "smaller step"),                          # forward Euler at 1 ms is 5 % off
 ])
 def test_task2_names_the_usual_mistakes(make, words):
     t = np.linspace(0.0, 1.0, 1001)
@@ -101,8 +149,9 @@ def test_task2_names_the_usual_mistakes(make, words):
 @pytest.mark.parametrize("t, words", [
     (np.linspace(0.0, 0.3, 301), "at least 0.8 s"),
     (np.linspace(0.1, 1.0, 301), "starting at 0"),
-    (np.linspace(0.0, 1.0, 10), "at least 50 points"),
+    (np.linspace(0.0, 10.0, 50), "steps of at most 0.01 s"),
+    (np.linspace(0.0, 100.0, 50), "steps of at most 0.01 s"),     # not "swapped": the grid is the problem
 ])
 def test_task2_explains_a_grid_it_cannot_grade(t, words):
     with pytest.raises(CheckFailed, match=words):
-        lab04.task2(t, np.zeros(t.size), np.zeros(t.size))
+        lab04.task2(t, *_speeds(t) if t[-1] < 20 else (np.full(t.size, 1 / 11), np.full(t.size, 1 / 11)))

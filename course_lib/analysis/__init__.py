@@ -11,13 +11,16 @@ grids for the explorers, and root-locus branches that can be drawn as lines.
 - :mod:`.frequency` — frequency responses, Bode data, margins, Nyquist distance, Bode asymptotes
 - :mod:`.structure` — channels of a MIMO model, static gain, relative degree, properness
 - :mod:`.locus` — the root locus over the gain
+- :mod:`.canonical` — controllability and observability, canonical forms, Kalman decomposition
 """
 
+from .canonical import (CanonicalForm, KalmanDecomposition, RankReport, controllable_form,
+                        kalman_decomposition, observable_form, rank_report)
 from .frequency import (BodeFactors, Harmonic, Margins, default_frequencies, frequency_response,
                         harmonic_fit, loop_margins, magnitude_phase, stability_margin, system_response)
 from .locus import RootLocus, closed_loop_poles, root_locus
 from .poles import STABILITY_TOL, DominantPole, dominant_pole, format_poles, is_stable, stability
-from .structure import channel, dc_gain, properness, relative_degree, signal_index
+from .structure import channel, dc_gain, format_transfer, properness, relative_degree, signal_index
 from .time import StepMetrics, default_horizon, nice_ceiling, step_metrics
 
 __all__ = [
@@ -25,6 +28,8 @@ __all__ = [
     "StepMetrics", "step_metrics", "default_horizon", "nice_ceiling",
     "Margins", "loop_margins", "frequency_response", "system_response", "magnitude_phase",
     "default_frequencies", "stability_margin", "BodeFactors", "Harmonic", "harmonic_fit",
-    "signal_index", "channel", "dc_gain", "relative_degree", "properness",
+    "signal_index", "channel", "dc_gain", "relative_degree", "properness", "format_transfer",
     "RootLocus", "closed_loop_poles", "root_locus",
+    "RankReport", "rank_report", "CanonicalForm", "controllable_form", "observable_form",
+    "KalmanDecomposition", "kalman_decomposition",
 ]

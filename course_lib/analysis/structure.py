@@ -5,7 +5,7 @@ from __future__ import annotations
 import control
 import numpy as np
 
-__all__ = ["signal_index", "channel", "dc_gain", "relative_degree", "properness"]
+__all__ = ["signal_index", "channel", "dc_gain", "relative_degree", "properness", "format_transfer"]
 
 
 def signal_index(system: control.InputOutputSystem, kind: str, key) -> int:
@@ -176,3 +176,59 @@ def properness(system, den=None) -> str:
     return "strictly proper" if r > 0 else "biproper" if r == 0 else "improper"
 
 
+
+
+def _polynomial_text(coefficients: np.ndarray, digits: int, variable: str) -> str:
+    terms = []
+    degree = coefficients.size - 1
+    for power, value in zip(range(degree, -1, -1), coefficients):
+        if value == 0.0:
+            continue
+        magnitude = f"{abs(value):.{digits}g}"
+        if power and magnitude == "1":
+            magnitude = ""
+        name = "" if power == 0 else variable if power == 1 else f"{variable}^{power}"
+        body = f"{magnitude} {name}".strip() if magnitude and name else (magnitude or name)
+        terms.append(("−" if value < 0 else "+", body))
+    if not terms:
+        return "0"
+    text = ("−" if terms[0][0] == "−" else "") + terms[0][1]
+    return text + "".join(f" {sign} {body}" for sign, body in terms[1:])
+
+
+def format_transfer(system, den=None, digits: int = 4, variable: str = "s") -> str:
+    """A SISO transfer function as one line of text, the same on every machine.
+
+    Coefficients are rounded to ``digits`` significant digits; those below 1e-9 of the
+    largest (rounding noise of a conversion, such as ``-4.4e-16 s``) count as 0.
+
+    Parameters
+    ----------
+    system : control.TransferFunction, control.StateSpace or array_like
+        The system, or its numerator coefficients (highest power first) with ``den``.
+    den : array_like, optional
+        Denominator coefficients, when ``system`` is a numerator.
+    digits : int, optional
+        Significant digits.
+    variable : str, optional
+        The Laplace variable's name.
+
+    Returns
+    -------
+    str
+        For example ``"(s + 3) / (s^2 + 3 s + 2)"``.
+
+    Examples
+    --------
+    >>> format_transfer([1.0, 3.0], den=[1.0, 3.0, 2.0])
+    '(s + 3) / (s^2 + 3 s + 2)'
+    """
+    num, den = _polynomials(system, den)
+    scale = max(np.max(np.abs(num)), np.max(np.abs(den)))
+    num = np.where(np.abs(num) < 1e-9 * scale, 0.0, num)
+    den = np.where(np.abs(den) < 1e-9 * scale, 0.0, den)
+    lead = den[np.argmax(den != 0.0)]
+    num, den = num / lead, den / lead                    # monic denominator
+    top, bottom = _polynomial_text(num, digits, variable), _polynomial_text(den, digits, variable)
+    wrap = (lambda text: f"({text})" if (" + " in text or " − " in text) else text)
+    return wrap(top) if bottom == "1" else f"{wrap(top)} / {wrap(bottom)}"

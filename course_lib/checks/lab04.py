@@ -5,18 +5,19 @@ The task (slides, lecture iv): the fourth-order flexible joint
     m theta'' + d theta' + K (theta - q) = u
     M q''     + D q'     - K (theta - q) = 0
 
-with m = 1, M = 0.5, d = 10, D = 1, K = 1000. (1) Write the state-space model with
-q as the output; (2) implement it and show the step responses of theta_dot and
-q_dot.
+(1) Determine the state-space model with q as the output — in the parameters, so task 1
+asks for a function ``joint_matrices(m, M, d, D, K)`` that returns ``(A, B, C, D)``;
+(2) with m = 1, M = 0.5, d = 10, D = 1, K = 1000, implement it and show the step
+responses of theta_dot and q_dot.
 
-Any state order and any correct realization passes task 1: the check compares
-what the matrices do (poles, the transfer function u -> q at many frequencies,
-the static behaviour), not one particular set of matrices.
+Any state order and any correct realization passes task 1: the check compares what the
+matrices do (poles, the transfer function u -> q at many frequencies) for the task's
+values and for a second set in which no inertia is 1, so that a forgotten 1/m shows.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import control
 import numpy as np
@@ -37,7 +38,10 @@ class FlexibleJointTask:
     D: float = 1.0       # load-side damping
     K: float = 1000.0    # joint stiffness
     step: float = 1.0    # torque step in N m
-    t_final: float = 1.0  # s: the resonance has died out, the slow mode (tau = 0.1 s) nearly so
+
+    def parameters(self) -> dict:
+        """``m, M, d, D, K`` by name, as ``joint_matrices`` takes them."""
+        return {"m": self.m, "M": self.M, "d": self.d, "D": self.D, "K": self.K}
 
     def joint(self) -> control.StateSpace:
         """The joint, states ``(theta, theta_dot, q, q_dot)``, output ``q``."""
@@ -56,12 +60,20 @@ class FlexibleJointTask:
 
 #: The hands-on values every check of lab 04 uses.
 TASK = FlexibleJointTask()
+#: A second joint for task 1, with no parameter equal to 1, so that every division shows.
+OTHER_JOINT = replace(TASK, m=2.0, M=0.25, d=4.0, D=2.0, K=500.0)
 
-_OMEGA = np.logspace(-1, 4, 400)     # rad/s: the slow pole (10 rad/s), the resonance (55 rad/s) and beyond
+#: Task 2: the grid must reach past the resonance's decay (1/2.32 s) and resolve its period (0.115 s).
+MIN_DURATION, MAX_STEP = 0.8, 0.01
+
+_OMEGA = np.logspace(-1, 4, 400)     # rad/s: the slow real pole (7.4 rad/s), the resonance (55 rad/s), beyond
 
 
 def _matrices(A, B, C, D):
     """The four matrices as float arrays of consistent shapes, or CheckFailed saying what is off."""
+    if any(np.iscomplexobj(np.asarray(X)) for X in (A, B, C, D) if not isinstance(X, str)):
+        raise CheckFailed("the matrices should be real: a modal (diagonal) realization has complex entries; "
+                      "write the equations in the physical states instead.")
     try:
         A, B, C, D = (np.atleast_2d(np.asarray(X, dtype=float)) for X in (A, B, C, D))
     except (TypeError, ValueError):
@@ -82,16 +94,39 @@ def _matrices(A, B, C, D):
     return A, B, C, D
 
 
-def _diagnose(A, B, C, D) -> str:
-    """A hint naming the likely mistake of matrices whose behaviour is wrong."""
-    reference = TASK.joint()
+def _two_mass_a(m, M, d, D, K) -> np.ndarray:
+    """A of the joint with states (theta, theta_dot, q, q_dot), for planting the usual mistakes."""
+    return np.array([[0.0, 1.0, 0.0, 0.0],
+                     [-K / m, -d / m, K / m, 0.0],
+                     [0.0, 0.0, 0.0, 1.0],
+                     [K / M, 0.0, -K / M, -D / M]])
+
+
+def _mistakes(task: FlexibleJointTask):
+    """System matrices of the usual mistakes for ``task``'s values, each with the hint it deserves."""
+    m, M, d, D, K = task.m, task.M, task.d, task.D, task.K
+    return (
+        (_two_mass_a(1.0, 1.0, d, D, K),
+         "the coefficients are not divided by the inertias: the θ'' row is the first equation over m, the q'' "
+         "row the second over M."),
+        (_two_mass_a(1.0, M, d, D, K), "the θ'' row is not divided by m (the drive-side inertia)."),
+        (_two_mass_a(m, 1.0, d, D, K), "the q'' row is not divided by M (the load-side inertia)."),
+        # Swapping the inertias and swapping the dampings give the same characteristic polynomial.
+        (_two_mass_a(m, M, D, d, K),
+         "the inertias or the dampings are swapped: m and d belong to the drive side θ (where u acts), M and "
+         "D to the load side q."),
+    )
+
+
+def _diagnose(A, B, C, D, task: FlexibleJointTask) -> str:
+    """A hint naming the likely mistake of matrices whose behaviour is not the joint's."""
+    reference = models.flexible_joint(m=task.m, M=task.M, d=task.d, D=task.D, K=task.K)
     poles = np.sort_complex(np.linalg.eigvals(A))
-    expected = np.sort_complex(reference.poles())
-    if np.allclose(poles, expected, rtol=1e-6, atol=1e-6):
+    if np.allclose(poles, np.sort_complex(reference.poles()), rtol=1e-6, atol=1e-6):
         given = analysis.frequency_response(A, B, C, D, _OMEGA)
         wanted = analysis.frequency_response(reference.A, reference.B, reference.C, reference.D, _OMEGA)
         drive_side = analysis.frequency_response(reference.A, reference.B, [[1.0, 0.0, 0.0, 0.0]], [[0.0]], _OMEGA)
-        if np.allclose(given, drive_side, rtol=1e-6):
+        if np.allclose(given, drive_side * (given[0] / drive_side[0]), rtol=1e-6):
             return "the poles are right, but C picks the drive-side angle θ; the output is the load angle q."
         if np.allclose(given, -wanted, rtol=1e-6):
             return ("the poles are right but the response has the wrong sign: check the sign of u in B, of C, "
@@ -101,59 +136,61 @@ def _diagnose(A, B, C, D) -> str:
             return ("the poles and the shape are right, the gain is not: the input enters the drive side as "
                     "u/m (check B), and C should read q itself.")
         return "the poles are right, but B or C couple the input or the output in the wrong place."
-    for planted, hint in _MISTAKES:
+    for planted, hint in _mistakes(task):
         if np.allclose(poles, np.sort_complex(np.linalg.eigvals(planted)), rtol=1e-6, atol=1e-6):
             return hint
     return ("A does not have the joint's poles: write the two equations solved for θ'' and q'' and check "
             "each coefficient of the θ'' row (three terms over m) and of the q'' row (three terms over M).")
 
 
-def _two_mass_a(m, M, d, D, K) -> np.ndarray:
-    """A of the joint with states (theta, theta_dot, q, q_dot), for planting the usual mistakes."""
-    return np.array([[0.0, 1.0, 0.0, 0.0],
-                     [-K / m, -d / m, K / m, 0.0],
-                     [0.0, 0.0, 0.0, 1.0],
-                     [K / M, 0.0, -K / M, -D / M]])
+def _behaves_like_the_joint(A, B, C, D, task: FlexibleJointTask) -> bool:
+    reference = models.flexible_joint(m=task.m, M=task.M, d=task.d, D=task.D, K=task.K)
+    same_poles = np.allclose(np.sort_complex(np.linalg.eigvals(A)), np.sort_complex(reference.poles()),
+                             rtol=1e-6, atol=1e-6)
+    given = analysis.frequency_response(A, B, C, D, _OMEGA)
+    wanted = analysis.frequency_response(reference.A, reference.B, reference.C, reference.D, _OMEGA)
+    return same_poles and np.allclose(given, wanted, rtol=1e-6, atol=1e-12 * np.max(np.abs(wanted)))
 
 
-#: System matrices of the usual mistakes, with the hint each deserves (matched by their poles).
-_MISTAKES = (
-    (_two_mass_a(1.0, 1.0, TASK.d, TASK.D, TASK.K),
-     "the coefficients are not divided by the inertias: the θ'' row is the first equation over m, the q'' "
-     "row the second over M."),
-    (_two_mass_a(TASK.m, TASK.M, TASK.D, TASK.d, TASK.K),
-     "the dampings are swapped: d acts on the drive side θ, D on the load side q."),
-)
+def task1(joint_matrices) -> None:
+    """Task 1: ``joint_matrices(m, M, d, D, K)`` returns the joint's ``(A, B, C, D)`` with the output q.
 
-
-def task1(A, B, C, D) -> None:
-    """Task 1: the state-space matrices of the flexible joint with the output q.
-
-    Accepts any state order and any realization whose poles and transfer
-    function ``u -> q`` are the joint's.
+    The function is called with the task's values and with a second joint
+    (:data:`OTHER_JOINT`); any state order and realization passes.
     """
     with Check("Task 1 (state-space model of the flexible joint)") as check:
-        A, B, C, D = _matrices(A, B, C, D)
-        check.require(abs(D[0, 0]) < 1e-12, "D should be 0: the torque u moves q only through the two inertias "
-                                            "and the spring (no direct feedthrough).")
-        reference = TASK.joint()
-        same_poles = np.allclose(np.sort_complex(np.linalg.eigvals(A)), np.sort_complex(reference.poles()),
-                                 rtol=1e-6, atol=1e-6)
-        given = analysis.frequency_response(A, B, C, D, _OMEGA)
-        wanted = analysis.frequency_response(reference.A, reference.B, reference.C, reference.D, _OMEGA)
-        same_response = np.allclose(given, wanted, rtol=1e-6, atol=1e-12 * np.max(np.abs(wanted)))
-        check.require(same_poles and same_response, _diagnose(A, B, C, D))
-        check.passed(f"poles {analysis.format_poles(np.linalg.eigvals(A))} and the transfer function u → q "
-                     "are those of the joint")
+        check.require(callable(joint_matrices),
+                      "joint_matrices should be a function joint_matrices(m, M, d, D, K) that returns the "
+                      "matrices (A, B, C, D) for those parameters.")
+        for task, which in ((TASK, "the task's values"), (OTHER_JOINT, "m = 2, M = 0.25, d = 4, D = 2, K = 500")):
+            try:
+                result = joint_matrices(**task.parameters())
+            except CheckFailed:
+                raise
+            except Exception as error:                    # the student's code: any error is an answer
+                raise CheckFailed(f"joint_matrices({which}) raised {type(error).__name__}: {error}") from None
+            try:
+                A, B, C, D = result
+            except (TypeError, ValueError):
+                raise CheckFailed("joint_matrices should return the four matrices (A, B, C, D).") from None
+            A, B, C, D = _matrices(A, B, C, D)
+            check.require(abs(D[0, 0]) < 1e-12, "D should be 0: the torque u moves q only through the two "
+                                                "inertias and the spring (no direct feedthrough).")
+            check.require(_behaves_like_the_joint(A, B, C, D, task), f"for {which}: {_diagnose(A, B, C, D, task)}")
+        check.passed("for the task's values and for another joint, the poles and the transfer function u → q "
+                     "are the joint's")
 
 
 def _time(t) -> np.ndarray:
     t = as_signal("t", t)
-    if t.size < 50 or t[0] != 0.0 or np.any(np.diff(t) <= 0):
-        raise CheckFailed("t should be an increasing time grid starting at 0 s with at least 50 points.")
-    if t[-1] < 0.8:
-        raise CheckFailed(f"t ends at {t[-1]:.3g} s: run to at least 0.8 s so the oscillation has died out "
-                          "and both speeds have (nearly) settled.")
+    if t.size < 2 or t[0] != 0.0 or np.any(np.diff(t) <= 0):
+        raise CheckFailed("t should be an increasing time grid starting at 0 s.")
+    if t[-1] < MIN_DURATION:
+        raise CheckFailed(f"t ends at {t[-1]:.3g} s: run to at least {MIN_DURATION} s so the oscillation has "
+                          "died out and both speeds have (nearly) settled.")
+    if np.max(np.diff(t)) > MAX_STEP:
+        raise CheckFailed(f"t has steps of up to {np.max(np.diff(t)):.3g} s: the oscillation's period is about "
+                          f"0.12 s, so use steps of at most {MAX_STEP} s to show it (a few hundred points per second).")
     return t
 
 
@@ -167,20 +204,32 @@ def task2(t, theta_dot, q_dot) -> None:
         expected = sim.simulate(reference.A, reference.B, reference.C, reference.D, t,
                                 np.full(t.size, TASK.step))
         scale = TASK.final_speed()
-        tolerance = 0.02 * scale
-        swapped = np.max(np.abs(theta_dot - expected[1])) < tolerance and \
-            np.max(np.abs(q_dot - expected[0])) < tolerance
-        check.require(not swapped, "theta_dot and q_dot are swapped: θ̇ is the drive side, the one the torque "
-                                   "acts on (it moves first).")
+        tolerance = 0.03 * scale
+
+        def worst(given, wanted):
+            return float(np.max(np.abs(given - wanted)))
+
+        right = worst(theta_dot, expected[0]) <= tolerance and worst(q_dot, expected[1]) <= tolerance
+        if not right and worst(theta_dot, expected[1]) <= tolerance and worst(q_dot, expected[0]) <= tolerance:
+            raise CheckFailed("theta_dot and q_dot are swapped: θ̇ is the drive side, the one the torque acts on "
+                              "(it moves first).")
         for name, given, wanted in (("theta_dot", theta_dot, expected[0]), ("q_dot", q_dot, expected[1])):
-            worst = int(np.argmax(np.abs(given - wanted)))
-            if abs(given[worst] - wanted[worst]) > tolerance:
-                ratio = given[-1] / wanted[-1] if wanted[-1] else np.nan
-                hint = ("its final value is off by a factor: is the step 1 N m, and does B carry 1/m?"
-                        if np.isfinite(ratio) and abs(ratio - 1.0) > 0.05 and
-                        np.max(np.abs(given - ratio * wanted)) < 2 * tolerance else
-                        "check that you plot a speed (a derivative state), not an angle, and the damping terms.")
-                raise CheckFailed(f"{name} differs from the joint's response by {abs(given[worst] - wanted[worst]):.3g} "
-                                  f"rad/s at t = {t[worst]:.3g} s; {hint}")
-        worst = max(np.max(np.abs(theta_dot - expected[0])), np.max(np.abs(q_dot - expected[1])))
-        check.passed(f"both speeds follow the model within {worst:.1e} rad/s")
+            error = worst(given, wanted)
+            if error <= tolerance:
+                continue
+            at = float(t[int(np.argmax(np.abs(given - wanted)))])
+            ratio = given[-1] / wanted[-1]
+            if error <= 0.1 * scale:
+                hint = ("close, but not close enough: a fixed-step integrator (Euler) needs a smaller step here, "
+                        "or use an exact method (control.forced_response, the ZOH step of section 5.3).")
+            elif np.isfinite(ratio) and abs(ratio + 1.0) < 0.05:
+                hint = "it has the wrong sign: check the sign of u in B and of the spring's coupling terms."
+            elif np.isfinite(ratio) and abs(ratio - 1.0) > 0.05 and worst(given, ratio * wanted) < 2 * tolerance:
+                hint = ("its final value is off by a factor: both speeds end at u/(d + D); check the step height "
+                        "and both dampings.")
+            else:
+                hint = "check that you plot a speed (a derivative state), not an angle, and the damping terms."
+            raise CheckFailed(f"{name} differs from the joint's response by {error:.3g} rad/s (at t = {at:.3g} s); "
+                              f"{hint}")
+        check.passed(f"both speeds follow the model within "
+                     f"{max(worst(theta_dot, expected[0]), worst(q_dot, expected[1])):.1e} rad/s")
