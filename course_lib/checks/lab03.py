@@ -13,7 +13,9 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from . import Check, CheckFailed, as_signal
+from .answers import as_function, as_signal, as_time_grid
+from .compare import agreement, require_signal
+from .verdict import Check, CheckFailed
 
 __all__ = ["FirstOrderTask", "TASK", "task1", "task2", "task3"]
 
@@ -58,39 +60,14 @@ def _reference_solution(t, y0: float | None = None, step: float | None = None) -
     return y0 * decay + step / TASK.b * (1.0 - decay)
 
 
-#: Agreement levels a verdict may name (words, so that they print the same everywhere).
-_BOUNDS = ((1e-9, "1e-9"), (1e-6, "1e-6"), (1e-3, "1e-3"))
-
-
 def _number(value: float) -> str:
     """A short number that prints the same on every machine (no -0, no rounding noise)."""
     return f"{round(float(value), 9) + 0.0:.3g}"
 
 
-def _agreement(difference: float) -> str:
-    """``difference`` as words that print the same on every machine."""
-    for bound, text in _BOUNDS:
-        if difference < bound:
-            return f"to within {text}"
-    return f"to {difference:.1g}"
-
-
 def _time(t) -> np.ndarray:
-    t = as_signal("t", t)
-    if abs(t[0]) > 1e-12 or t[-1] < 5 * TASK.tau or np.any(np.diff(t) <= 0):
-        raise CheckFailed(f"t should increase from 0 to at least {5 * TASK.tau:g} s (five time constants), "
-                          "e.g. t = np.linspace(0, TASK.t_final, 301).")
-    return t
-
-
-def _compare(check: Check, t, given, expected, name: str, tolerance: float, hint: str) -> float:
-    given = as_signal(name, given, t.size)
-    error = np.abs(given - expected)
-    worst = int(np.argmax(error))
-    check.require(error[worst] <= tolerance,
-                  f"{name} at t = {t[worst]:.3g} s is {given[worst]:.6g}, the solution is "
-                  f"{expected[worst]:.6g}: off by {error[worst]:.1e}, more than the {tolerance:.0e} allowed. {hint}")
-    return float(error[worst])
+    return as_time_grid(t, 5 * TASK.tau, f"the response has settled (five time constants, {5 * TASK.tau:g} s)",
+                        "np.linspace(0, TASK.t_final, 301)")
 
 
 def task1(y_free, y_step, t) -> None:
@@ -109,28 +86,42 @@ def task1(y_free, y_step, t) -> None:
     """
     with Check("Task 1 (time domain)") as check:
         t = _time(t)
-        check.require(callable(y_free), "y_free should be a function y_free(t, y0).")
+        as_function("y_free", y_free, "y_free(t, y0)")
         for y0 in (1.0, -3.0, 0.5):
             try:
                 free = np.asarray(y_free(t, y0), dtype=float)
             except (TypeError, ValueError) as error:
                 raise CheckFailed(f"y_free(t, {y0:g}) failed: {error}. t is an array: use numpy "
                                   "functions such as np.exp, not math.exp.") from None
-            _compare(check, t, free, _reference_solution(t, y0=y0, step=0.0), f"y_free(t, {y0:g})", 1e-6,
-                     "Try y = C e^(lambda t) in the homogeneous ODE: which lambda makes a y' + b y vanish, "
-                     "and which C gives y(0) = y0?")
-        _compare(check, t, y_step, _reference_solution(t), "y_step", 1e-3,
-                 "Put y = k(t) y_h(t) into the ODE: the terms with k cancel and leave k' = u / (a y_h); "
-                 "integrate that with k(0) = y(0), analytically if you can.")
+            require_signal(check, t, free, _reference_solution(t, y0=y0, step=0.0), f"y_free(t, {y0:g})", 1e-6,
+                           "Try y = C e^(lambda t) in the homogeneous ODE: which lambda makes a y' + b y vanish, "
+                           "and which C gives y(0) = y0?")
+        require_signal(check, t, y_step, _reference_solution(t), "y_step", 1e-3,
+                       "Put y = k(t) y_h(t) into the ODE: the terms with k cancel and leave k' = u / (a y_h); "
+                       "integrate that with k(0) = y(0), analytically if you can.")
         check.passed(f"y(t) = 1 - e^(-t/{TASK.tau:g}): free dynamics e^(-t/{TASK.tau:g}) plus the forced "
                      f"response, which settles at {TASK.step / TASK.b:g}.")
+
+
+def _adds_up(s, residues, poles, constant, expected) -> bool:
+    """Whether ``sum r / (s - p) + constant`` equals ``expected`` at the test points ``s``."""
+    given = np.sum(residues[None, :] / (s[:, None] - poles[None, :]), axis=1) + constant
+    return bool(np.allclose(given, expected, rtol=1e-8, atol=1e-12))
+
+
+def _leading_coefficients(poles) -> np.ndarray:
+    """The leading coefficient of each pole's factor in s (a s + b): a for the pole of G, 1 for the step's."""
+    return np.where(np.abs(poles) < 1e-12, 1.0, TASK.a)
 
 
 def task2(residues, poles, direct=0.0) -> None:
     """Task 2: the solution in the Laplace domain, as partial fractions.
 
     ``Y(s) = sum_i residues[i] / (s - poles[i]) + direct``, as
-    ``scipy.signal.residue`` returns it (``direct`` may be its empty array).
+    ``scipy.signal.residue`` returns it (``direct`` may be its empty array):
+    each term over a monic ``s - p``. A residue read off a term ``r / (a s + b)``
+    (for example from the factor ``2 s + 1``) is named as such in the hint:
+    that term is ``(r / a) / (s + b / a)``.
 
     Parameters
     ----------
@@ -156,8 +147,13 @@ def task2(residues, poles, direct=0.0) -> None:
             "Y(s) = U(s) G(s) has the poles of G(s) and those of the step's transform U(s); you gave "
             f"{[_number(p.real) if abs(p.imag) < 1e-12 else str(np.round(p, 6)) for p in poles]}.")
         s = np.array([0.3 + 1.0j, 2.0, -1.0 + 0.5j, 5.0j, -3.0])
-        given = np.sum(residues[None, :] / (s[:, None] - poles[None, :]), axis=1) + constant
-        check.require(np.allclose(given, _laplace_of_response(s), rtol=1e-8, atol=1e-12),
+        expected = _laplace_of_response(s)
+        check.require(not _adds_up(s, residues / _leading_coefficients(poles), poles, constant, expected)
+                      or _adds_up(s, residues, poles, constant, expected),
+                      f"your numbers are the numerators over the factors s and {TASK.a:g} s + {TASK.b:g} (a term "
+                      f"r/({TASK.a:g} s + {TASK.b:g})); a residue is the numerator over a monic s - p. Divide "
+                      "numerator and denominator by the leading coefficient: r/(a s + b) = (r/a)/(s + b/a).")
+        check.require(_adds_up(s, residues, poles, constant, expected),
                       "the partial fractions do not add up to Y(s) = 1/(s (2 s + 1)): compute each residue as "
                       "lim (s - p) Y(s) for s -> p (cover-up rule), or use scipy.signal.residue.")
         pairs = sorted(zip(residues, poles), key=lambda pair: -pair[1].real)
@@ -181,10 +177,10 @@ def task3(t, y_laplace, y_sim) -> None:
     with Check("Task 3 (implementation against simulation)") as check:
         t = _time(t)
         expected = _reference_solution(t)
-        _compare(check, t, y_laplace, expected, "y_laplace", 1e-6,
-                 "y(t) is the sum of residue * e^(pole t) over the partial fractions of task 2.")
-        _compare(check, t, y_sim, expected, "y_sim", 1e-3,
-                 f"Simulate G(s) = 1/({TASK.a:g} s + {TASK.b:g}) with a unit step on the same time points; with "
-                 "scipy's solve_ivp, tighten rtol and atol (e.g. 1e-8), or use control.step_response.")
+        require_signal(check, t, y_laplace, expected, "y_laplace", 1e-6,
+                       "y(t) is the sum of residue * e^(pole t) over the partial fractions of task 2.")
+        require_signal(check, t, y_sim, expected, "y_sim", 1e-3,
+                       f"Simulate G(s) = 1/({TASK.a:g} s + {TASK.b:g}) with a unit step on the same time points; "
+                       "with scipy's solve_ivp, tighten rtol and atol (e.g. 1e-8), or use control.step_response.")
         difference = float(np.max(np.abs(as_signal("y_laplace", y_laplace) - as_signal("y_sim", y_sim))))
-        check.passed(f"the formula and the simulation agree {_agreement(difference)}.")
+        check.passed(f"the formula and the simulation agree to {agreement(difference)}.")
