@@ -25,7 +25,8 @@
 #   and show why an integral part removes it;
 # - compare feedforward and feedback control when a disturbance acts;
 # - name the signals of a control loop and the requirements a loop must meet;
-# - tell a stable from an unstable linear system by its poles;
+# - tell a stable, a marginally stable and an unstable linear system apart by their poles, and a limit
+#   cycle (the relay thermostat) from a linear oscillation;
 # - build, simulate and tune a PI cruise control in Python (hands-on session 1).
 #
 # Run the cells from top to bottom (**Run → Run All Cells**). Cells with sliders update as you drag.
@@ -133,7 +134,8 @@ widgets.loop_explorer(
 # The course library builds this loop (`loops.close_loop`) from the car model and a controller
 # (`design.pid`); its static gain gives the steady state without any simulation. We check both formulas
 # with the slides' car, $m = 1000$ kg and $b = 400$ N·s/m, at $V = 20$ m/s and a road force of 5000 N,
-# with gains that are *not* the answer to the hands-on tasks.
+# with gains that are *not* the answer to the hands-on tasks: they ask the engine for $K_p V = 40$ kN at the
+# step, beyond the limit that task 1 sets (printed below).
 
 # %%
 m_car, b_car = 1000.0, 400.0                      # kg, N s/m
@@ -150,19 +152,24 @@ pi_demo = loops.close_loop(car, design.pid(Kp_demo, Ki=500.0), control_input="ta
                            disturbance_input="R", output="v")
 v_ss_pi = pi_demo.dc_gain()[0] @ [V, R_road]
 print(f"PI control: v_ss = {v_ss_pi:.3f} m/s, e_ss = {abs(V - v_ss_pi):.3f} m/s")
+print(f"force at the step Kp V = {Kp_demo * V / 1e3:.0f} kN, the limit of task 1 {lab01.TASK.max_force / 1e3:.0f} kN")
 
 # %% [markdown]
 # A note on the slides' numbers. The hands-on session uses $R = 15000$ N for the "inclination road
 # disturbance" on a car of 1000 kg. The gravity pull down a slope of angle $\alpha$ is
 # $m g \sin\alpha \le m g \approx 9810$ N, so no road can produce 15000 N on this car: it would need
-# $\sin\alpha = 1.53$. The friction is generous too: $b = 400$ N·s/m means 8 kN of drag at 20 m/s, several
-# times a real car's. We keep the slides' values — read $R$ as a generic large resisting force — because
-# they make the difference between P and PI control impossible to miss.
+# $\sin\alpha = 1.53$. The friction is generous too: $b = 400$ N·s/m means 8 kN of drag at 20 m/s. A real
+# small car at 20 m/s meets the air drag $\frac12\rho c_d A v^2$ (with $c_d A \approx 0.66$ m²) and a rolling
+# resistance $c_r m g$ ($c_r \approx 0.012$), together under 300 N: the slides' drag is 25–30 times that. We
+# keep the slides' values — read $R$ as a generic large resisting force — because they make the difference
+# between P and PI control impossible to miss.
 
 # %%
-g = 9.81
-print(f"m g = {m_car * g:.0f} N; R = 15000 N would need sin(alpha) = {15000.0 / (m_car * g):.2f}; "
-      f"drag b V at 20 m/s = {b_car * 20.0:.0f} N")
+g, rho_air, cd_A, c_roll = 9.81, 1.2, 0.66, 0.012
+real_drag = 0.5 * rho_air * cd_A * V**2 + c_roll * m_car * g
+print(f"m g = {m_car * g:.0f} N; R = 15000 N would need sin(alpha) = {15000.0 / (m_car * g):.2f}")
+print(f"drag at 20 m/s: slides b V = {b_car * V:.0f} N, a real car about {real_drag:.0f} N "
+      f"({b_car * V / real_drag:.0f} times less)")
 
 # %% [markdown]
 # ## 3 Feedforward versus feedback
@@ -201,13 +208,98 @@ plt.show()
 # to 20 m/s. Feedforward is still useful: combined with feedback it takes load off the controller
 # (lecture vii, prefilters).
 #
-# **Feedback is everywhere, and not new.** The lecture's Example 3 asks for a motor speed that is
-# variable, accurate and independent of the load: the DC motor of lab 02 with a speed sensor in the loop.
-# Example 4, the room thermostat, switches the heating on and off by the measured temperature — feedback
-# with the simplest possible controller. And perhaps the first industrial feedback controller, James
-# Watt's centrifugal (flyball) governor of 1788, measured the engine speed with rotating weights and
-# throttled the steam, so that the speed "is kept nearly uniform, notwithstanding variations in the
-# driving-power or the resistance": disturbance rejection, in the words of its time.
+# ### 3.1 Example 3: a motor speed that does not depend on the load
+#
+# The lecture's Example 3 asks for a motor speed that is variable, accurate — and independent of the load.
+# Take the DC motor of lab 02 (`models.dc_motor()`, the values of hands-on session 2) at 100 rad/s, and let a
+# load torque of 0.02 N·m act from 0.3 s on. Feedforward sets the voltage the model says is needed; feedback
+# measures the speed and closes the loop with a PI controller ($K_p = 0.2$ V·s/rad, $K_i = 10$ V/rad).
+
+# %%
+motor = models.dc_motor()                               # inputs (u, M_L), output omega
+omega_ref, load = 100.0, 0.02                           # rad/s, N m
+t_motor = np.linspace(0.0, 0.6, 1201)
+load_torque = np.where(t_motor > 0.3, load, 0.0)
+u_feedforward = omega_ref / float(np.real(control.dcgain(motor[0, 0])))
+open_motor = control.forced_response(motor, timepts=t_motor,
+                                     inputs=[np.full_like(t_motor, u_feedforward), load_torque]).outputs[0]
+speed_loop = loops.close_loop(motor, design.pid(0.2, Ki=10.0), control_input="u", disturbance_input="M_L",
+                              output="omega")
+closed_motor = control.forced_response(speed_loop.to_statespace(), timepts=t_motor,
+                                       inputs=[np.full_like(t_motor, omega_ref), load_torque]).outputs[0]
+print(f"feedforward u = {u_feedforward:.2f} V: speed {open_motor[-1]:.1f} rad/s under the load")
+print(f"PI speed loop: speed {closed_motor[-1]:.1f} rad/s under the load, "
+      f"largest drop {omega_ref - closed_motor[t_motor > 0.3].min():.1f} rad/s")
+
+fig, ax = plt.subplots(figsize=(7.5, 3.0))
+ax.plot(t_motor, open_motor, label="feedforward: u from the model")
+ax.plot(t_motor, closed_motor, label="feedback: PI speed loop")
+ax.axvline(0.3, color="C3", linestyle=":", linewidth=1.0, label="load torque on")
+plots.time_axes(ax, "speed ω", "rad/s", "Example 3: motor speed under a load step")
+ax.legend(loc="lower left")
+plt.show()
+
+# %% [markdown]
+# ### 3.2 Example 4: the room thermostat, and a limit cycle
+#
+# Example 4, the everyday room thermostat, is feedback with the simplest possible controller: a **relay**
+# that switches the heater on below 20.5 °C and off above 21.5 °C (the hysteresis keeps it from chattering).
+# The room is a first-order model (the slides give none; ours is a 2 MJ/K room losing 100 W/K to 0 °C
+# outside, with a 3 kW heater):
+#
+# $$C\,\dot T = P\,s(t) - rac{T - T_{out}}{R_{th}}, \qquad s(t) \in \{0, 1\}\ 	ext{set by the relay}.$$
+#
+# The loop is nonlinear, and it never settles: it ends in a **limit cycle**, an isolated periodic motion. Its
+# amplitude and period are set by the relay and the room, not by where the motion started — the slides'
+# point about limit cycles, which no linear model can show (a linear oscillation started twice as large stays
+# twice as large). Below, the room starts cold (10 °C) and warm (25 °C).
+
+# %%
+C_room, R_th, P_heater, T_out, T_on, T_off = 2e6, 0.01, 3000.0, 0.0, 20.5, 21.5   # J/K, K/W, W, degC
+dt_room = 10.0
+t_room = np.arange(0.0, 12 * 3600.0 + dt_room, dt_room)
+
+
+def thermostat(T_start):
+    """The relay-controlled room, stepped forward in time (exact for the constant heat flow of each step)."""
+    decay = np.exp(-dt_room / (R_th * C_room))
+    T, heating = np.empty_like(t_room), T_start < (T_on + T_off) / 2
+    T[0] = T_start
+    for k in range(t_room.size - 1):
+        heating = (T[k] < T_off) if heating else (T[k] < T_on)        # the relay with hysteresis
+        T_goal = T_out + R_th * P_heater * heating                   # where the room would settle
+        T[k + 1] = T_goal + (T[k] - T_goal) * decay
+    return T
+
+
+def cycle(T):
+    """Period (min) and peak-to-peak amplitude (K) over the last four hours, from the upward crossings."""
+    late = t_room > t_room[-1] - 4 * 3600.0
+    up = np.nonzero((T[late][:-1] < 21.0) & (T[late][1:] >= 21.0))[0]
+    return np.mean(np.diff(t_room[late][up])) / 60, np.ptp(T[late])
+
+
+fig, ax = plt.subplots(figsize=(7.5, 3.0))
+for T_start in (10.0, 25.0):
+    T_room = thermostat(T_start)
+    period, amplitude = cycle(T_room)
+    print(f"start at {T_start:4.1f} degC: limit cycle with period {period:.0f} min and "
+          f"peak-to-peak {amplitude:.2f} K")
+    ax.plot(t_room / 3600, T_room, label=f"start at {T_start:g} °C")
+ax.axhspan(T_on, T_off, color="0.85", label="relay band")
+plots.time_axes(ax, "room temperature", "°C", "Example 4: relay thermostat — the same limit cycle from anywhere",
+                xlabel="time t in h")
+ax.legend(loc="lower right")
+plt.show()
+
+# %% [markdown]
+# Both starts end in the same cycle, with a peak-to-peak a little wider than the relay band (the room keeps
+# heating or cooling during the last step before the switch).
+#
+# **Feedback is not new.** Perhaps the first industrial feedback controller, James Watt's centrifugal
+# (flyball) governor of 1788, measured the engine speed with rotating weights and throttled the steam, so
+# that the speed "is kept nearly uniform, notwithstanding variations in the driving-power or the
+# resistance": disturbance rejection, in the words of its time — Example 3 two centuries earlier.
 
 # %% [markdown]
 # ## 4 Notation and requirements
@@ -256,13 +348,42 @@ plt.show()
 # ## 5 Stability: where the poles are
 #
 # An LTI system is **stable** if all roots of its transfer function's denominator — its **poles** — have
-# negative real parts (they lie in the left half of the $s$-plane), and **unstable** otherwise. Poles on
-# the imaginary axis sit on the border: a simple pole at 0 gives a response that neither decays nor
-# grows, a simple pair at $\pm j\omega$ an oscillation of constant amplitude, and repeated poles there
-# a response that grows (*marginal* stability, which the smallest change of a parameter tips either
-# way). Nonlinear systems can also settle into a *limit cycle*, an isolated periodic orbit whose amplitude
-# does not depend on where the motion started — a different phenomenon, which linear models cannot show.
+# negative real parts (they lie in the left half of the $s$-plane), and **unstable** otherwise.
 #
+# Poles *on* the imaginary axis are the border case. If they are simple (not repeated), the **free**
+# response — from an initial condition, with no input — stays bounded without decaying: a pole at 0 holds
+# a constant, a pair at $\pm j\omega$ an oscillation of constant amplitude. Such a system is called
+# **marginally stable**. It is still not stable in the sense of the requirements: a bounded input can make
+# it grow (a step into a pole at 0 gives a ramp, a sine at $\omega$ into the pair a growing oscillation),
+# and the smallest change of a parameter moves the poles to either side. *Repeated* poles on the axis make
+# even the free response grow ($t$, $t\sin\omega t$): unstable. And nonlinear systems can settle into a
+# *limit cycle* — the thermostat of Example 4 — whose amplitude does not depend on where the motion
+# started, which no linear model can show.
+#
+# **The ball in the gravity field.** The slides picture stability with a ball on a surface (the figures are
+# lost from the extracted text; this is the usual reading). Near its rest point $x = 0$ on a surface of
+# height $h(x) \approx \pm\frac{x^2}{2\ell}$ the ball obeys $\ddot x = -\frac{g}{\ell}\,(\pm x) - c\,\dot x$: in a
+# **valley** with friction it returns (stable), on a **flat** plane it stays wherever a push leaves it
+# (a pole at 0: marginally stable), on a **hilltop** it rolls away (a pole in the right half plane). And a
+# ball in the valley with an **energy source** — negative damping, $c < 0$, a motor pushing it along — swings
+# ever higher and leaves the valley: unstable although the valley holds it.
+
+# %%
+g_over_l, c_ball = 9.81 / 1.0, 0.5                        # a 1 m radius of curvature; friction 0.5 1/s
+balls = {"valley, with friction": (-g_over_l, c_ball), "flat plane": (0.0, c_ball),
+         "hilltop": (g_over_l, c_ball), "valley, energy source": (-g_over_l, -c_ball)}
+t_ball = np.linspace(0.0, 6.0, 601)
+fig, axes = plt.subplots(1, 4, figsize=(11.0, 2.6), sharey=True)
+for ax, (name, (stiffness, damping)) in zip(axes, balls.items()):
+    ball = control.ss([[0.0, 1.0], [stiffness, -damping]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]])
+    x_ball = control.initial_response(ball, timepts=t_ball, initial_state=[0.0, 0.1]).outputs   # a 0.1 m/s push
+    print(f"{name:22s}: poles {analysis.format_poles(ball.poles())}")
+    ax.plot(t_ball, x_ball)
+    ax.set_ylim(-0.2, 0.3)                                # a ball that rolls away leaves the frame
+    plots.time_axes(ax, "position x" if ax is axes[0] else "", "m" if ax is axes[0] else "", name)
+plt.show()
+
+# %% [markdown]
 # For the PI-controlled car the closed-loop denominator is $m s^2 + (b + K_p) s + K_i$. By the
 # coefficients of this second-order polynomial, every $K_p > -b$ with $K_i > 0$ is stable: for this plant
 # only a *negative* $K_p$ — positive feedback that over-compensates the friction — can destabilize the
@@ -279,10 +400,10 @@ for label, (kp, ki) in settings.items():
     response = control.forced_response(loop.to_statespace(), timepts=t_short,
                                        inputs=[np.ones_like(t_short), np.zeros_like(t_short)])
     verdict = "stable" if loop.is_stable() else "not stable"
-    ax_step.plot(t_short, np.clip(response.outputs[0], -1.0, 3.0), label=f"{label} ({verdict})")
+    ax_step.plot(t_short, response.outputs[0], label=f"{label} ({verdict})")
     plots.plot_poles(loop.poles(), ax=ax_poles, label=label)
     print(f"{label}: poles {analysis.format_poles(loop.poles())} -> {verdict}")
-plots.time_axes(ax_step, "speed v (unit step of V)", "m/s", "step responses (clipped)")
+plots.time_axes(ax_step, "speed v (unit step of V)", "m/s", "step responses (growing ones leave the frame)")
 ax_step.set_ylim(-1.0, 3.0)
 ax_step.legend(fontsize=8)
 ax_poles.legend(fontsize=8)
@@ -290,7 +411,7 @@ plt.show()
 
 # %% [markdown]
 # With $b + K_p = 0$ the poles sit on the imaginary axis at $\pm j\sqrt{K_i/m}$ and the car oscillates
-# for ever; with $b + K_p < 0$ they move into the right half plane and the oscillation grows. The
+# for ever (marginally stable); with $b + K_p < 0$ they move into the right half plane and the oscillation grows. The
 # lecture's examples of "respecting the unstable" (the Gripen prototype, Chernobyl) are why stability
 # comes first in every list of requirements.
 
@@ -338,25 +459,41 @@ print(f"control.feedback and loops.close_loop give the same system: {difference 
 # 2. Show what happens with the step response of the control system without the integral part, $K_i = 0$.
 # 3. How does the step response without integral part change if there is no road disturbance, $R(t) = 0$?
 #
-# The slides leave the size of the speed step open; we command $V = 20$ m/s and look at 60 s. The
-# values live in `lab01.TASK`, which the checks use too:
+# The slides leave the size of the speed step and the specification open; we command $V = 20$ m/s, look at
+# 60 s, and ask of task 1's design:
+#
+# | requirement | specification |
+# |---|---|
+# | settling | within 2 % of $V$ for good at most 10 s after the command (`TASK.settling_time`) |
+# | disturbance rejection | on the hill the speed drops by at most 7 m/s (`TASK.max_dip`) |
+# | recovery | back within 2 % of $V$ for good at most 15 s after the hill begins (`TASK.recovery_time`) |
+# | effort | the traction force never exceeds 30 kN, the engine's limit (`TASK.max_force`) |
+#
+# The force limit is for this scaled-up car: holding 20 m/s on the hill takes $bV + R$ already, and a real
+# 1000 kg car's tyres pass at most about $\mu m g$ (printed below; section 2 says why the slides' forces are
+# no real car's). The model is linear: a real engine would saturate above its limit, which the model would
+# not show — so the specification keeps the demand below it. The values live in `lab01.TASK`, which the
+# checks use too:
 
 # %%
 TASK = lab01.TASK
 print(TASK)
+print(f"force to hold V on the hill b V + R = {(TASK.b * TASK.V + TASK.R) / 1e3:.0f} kN; "
+      f"tyre grip of a real 1000 kg car mu m g = {0.8 * TASK.m * 9.81 / 1e3:.1f} kN (mu = 0.8)")
 
 # %% [markdown]
 # **Tools.** `loops.close_loop(plant, controller, control_input=..., disturbance_input=..., output=...)`
 # closes the loop of section 4 around a plant; `.to_statespace()` gives a python-control system with
 # inputs $(r, d)$ and outputs $(y, u, e)$ that `control.forced_response` simulates, and `TASK.inputs(t)`
 # gives the rows $(V(t), R(t))$ of the task (`TASK.inputs(t, with_road_force=False)` without the hill).
-# Any other correct way — `control.feedback` and superposition, `control.interconnect`, your own ODE
-# solver with a small enough step — passes the checks too.
+# Any other correct way passes the checks too — `control.feedback` and superposition, `control.interconnect`,
+# or your own ODE solver: the checks compare your response with the model's on *your* time grid, so a solver
+# of your own needs a step small enough — forward Euler, for instance, needs 0.01 s
+# (`np.linspace(0, TASK.t_final, 6001)`); with 0.1 s its error is larger than the check allows.
 #
 # **Explore first.** The explorer starts at a PI setting that is far too slow. Raise the gains until the
-# speed settles within 2 % of $V$ before the hill and is back within 2 % by 60 s — and watch what it costs
-# in force (lower left) and in phase margin. What happens to the overshoot when $K_i$ grows while $K_p$
-# stays small?
+# speed meets the specification — and watch what it costs in force (lower left) and in phase margin. What
+# happens to the overshoot when $K_i$ grows while $K_p$ stays small?
 
 # %% tags=["nbval-ignore-output"]
 widgets.loop_explorer(
@@ -372,9 +509,11 @@ widgets.loop_explorer(
 # %% [markdown]
 # ### Task 1 — PI design
 #
-# Define the gains `Kp` (N·s/m) and `Ki` (N/m) of a PI controller for which the speed settles within 2 %
-# of $V$ before the hill at 30 s and is back within 2 % before 60 s. Simulate the step response with the
-# road force on `t = np.linspace(0, TASK.t_final, 601)`, store the speed in `v1` and plot it.
+# Define the gains `Kp` (N·s/m) and `Ki` (N/m) of a PI controller that meets the specification above:
+# settling within 10 s, a dip of at most 7 m/s on the hill, back within 2 % within 15 s of it, and never more
+# than 30 kN of traction force. Simulate the step response with the road force on a time grid `t` from 0 to
+# `TASK.t_final` (e.g. `np.linspace(0, TASK.t_final, 601)`), store the speed in `v1` and plot it. The check
+# measures the four figures on the model with your gains and prints them.
 #
 # *Hint:* the loop from $V$ to $v$ is $T(s) = \dfrac{K_p s + K_i}{m s^2 + (b + K_p) s + K_i}$. Matching
 # the denominator to $m (s^2 + 2\zeta\omega_n s + \omega_n^2)$ places the poles for a damping $\zeta$ and a
@@ -382,9 +521,11 @@ widgets.loop_explorer(
 
 # %% exercise="01.task1" tags=["exercise"]
 # BEGIN SOLUTION
-zeta, omega_n = 1.0, 1.0           # double pole at -1; the zero at -Ki/Kp = -0.625 adds 4 % overshoot
-Kp = 2 * zeta * omega_n * TASK.m - TASK.b       # (b + Kp)/m = 2 zeta omega_n
-Ki = omega_n**2 * TASK.m                        # Ki/m = omega_n^2
+# At the step the force jumps to Kp V (the integral starts at 0), so Kp <= F_max / V = 1500 N s/m; with a
+# margin, Kp = 1400. Then a double pole (zeta = 1): (b + Kp)/m = 2 omega_n, Ki = m omega_n^2.
+Kp = 1400.0
+omega_n = (TASK.b + Kp) / (2 * TASK.m)          # 0.9 rad/s
+Ki = omega_n**2 * TASK.m                        # 810 N/m; the zero at -Ki/Kp adds a little overshoot
 pi_loop = loops.close_loop(TASK.car(), design.pid(Kp, Ki), control_input="tau", disturbance_input="R",
                            output="v")
 t = np.linspace(0.0, TASK.t_final, 601)

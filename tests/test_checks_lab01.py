@@ -25,50 +25,93 @@ def expect_failure(function, *args, words):
         function(*args)
 
 
-def test_task1_accepts_a_good_pi_design(capsys):
-    lab01.task1(1600.0, 1000.0, T, simulate_car(1600.0, 1000.0))
-    assert capsys.readouterr().out.startswith("✅ Task 1")
+GOOD = (1400.0, 810.0)        # the solution's design: Kp below F_max / V, a double pole
+
+
+def euler_car(Kp, Ki, dt, road=True):
+    """The car and its PI controller integrated by forward Euler: a student's own solver."""
+    t = np.arange(0.0, TASK.t_final + dt / 2, dt)
+    v, integral = np.zeros_like(t), 0.0
+    for k in range(t.size - 1):
+        error = TASK.V - v[k]
+        road_force = TASK.R if road and t[k] > TASK.t_R else 0.0
+        v[k + 1] = v[k] + dt * (Kp * error + Ki * integral - TASK.b * v[k] - road_force) / TASK.m
+        integral += dt * error
+    return t, v
+
+
+def test_task1_accepts_a_design_that_meets_the_specification_and_prints_its_figures(capsys):
+    lab01.task1(*GOOD, T, simulate_car(*GOOD))
+    out = capsys.readouterr().out
+    assert out.startswith("✅ Task 1")
+    assert "settles in 4.7 s, dips by 6.1 m/s" in out and "6.0 s after it" in out and "28.0 kN" in out
 
 
 def test_task1_accepts_another_grid_and_another_good_design():
     t = np.linspace(0.0, 80.0, 1601)
-    lab01.task1(3000.0, 2500.0, t, simulate_car(3000.0, 2500.0, t))
+    lab01.task1(1490.0, 1500.0, t, simulate_car(1490.0, 1500.0, t))
+
+
+def test_task1_accepts_the_students_own_euler_solver_with_the_step_the_lab_names():
+    lab01.task1(*GOOD, *euler_car(*GOOD, dt=0.01))
+    lab01.task1(1000.0, 1500.0, *euler_car(1000.0, 1500.0, dt=0.01))
+
+
+def test_task1_sends_a_coarse_euler_step_to_a_smaller_step():
+    expect_failure(lab01.task1, *GOOD, *euler_car(*GOOD, dt=0.1), words="forward Euler needs 0.01 s")
+
+
+def test_task1_figures_follow_the_model():
+    figures = lab01.measure(*GOOD)
+    v = lab01.reference_response(*GOOD, lab01._FINE)
+    assert figures.dip == pytest.approx(TASK.V - v[lab01._FINE > TASK.t_R].min())
+    assert figures.peak_force == pytest.approx(GOOD[0] * TASK.V)      # the force jumps to Kp V at the step
+    settled = lab01._FINE >= figures.settling_time
+    assert np.all(np.abs(v[settled & (lab01._FINE <= TASK.t_R)] - TASK.V) <= TASK.band * TASK.V)
+    assert lab01.measure(200.0, 60.0).recovery_time == np.inf           # not back by 60 s
 
 
 @pytest.mark.parametrize("Kp, Ki, words", [
     (1600.0, 0.0, "integral gain"),
     (-800.0, 1000.0, "unstable"),
-    (200.0, 30.0, "not within 2|not back within 2"),     # stable but far too slow
+    (200.0, 60.0, r"settles within 2% of V after 29.0 s \(at most 10 s"),   # meets "before 30 s", too slow
+    (300.0, 100.0, "settles within 2% of V after 17.6 s"),
+    (1000.0, 800.0, "drops by 7.2 m/s"),                                     # fast, but gives way on the hill
+    (1490.0, 330.0, "back within 2% of V after 16.6 s"),                     # the integral part too weak
+    (1600.0, 1000.0, "peaks at 32.0 kN"),                                    # everything else is met
+    (1e6, 1e6, "peaks at 20000.0 kN"),                                       # a 20 MN push
+    (2000.0, 500.0, "engine can deliver"),                                   # the demo gains of the lab
+    (3000.0, 2000.0, "engine can deliver"),
 ])
-def test_task1_rejects_bad_designs(Kp, Ki, words, capsys):
+def test_task1_rejects_designs_that_miss_the_specification(Kp, Ki, words, capsys):
     v = simulate_car(Kp, Ki) if Kp + TASK.b > 0 else np.zeros_like(T)
     expect_failure(lab01.task1, Kp, Ki, T, v, words=words)
     assert capsys.readouterr().out.startswith("❌ Task 1")
 
 
 def test_task1_rejects_a_response_with_the_wrong_sign_of_the_road_force():
-    v = simulate_car(1600.0, 1000.0, sign=-1.0)
-    expect_failure(lab01.task1, 1600.0, 1000.0, T, v, words="R brakes the car")
+    v = simulate_car(*GOOD, sign=-1.0)
+    expect_failure(lab01.task1, *GOOD, T, v, words="R brakes the car")
 
 
 def test_task1_names_a_unit_step_and_a_runaway_loop():
-    v = simulate_car(1600.0, 1000.0) / TASK.V
-    expect_failure(lab01.task1, 1600.0, 1000.0, T, v, words="unit step")
-    expect_failure(lab01.task1, 1600.0, 1000.0, T, np.exp(T), words="unstable")
+    v = simulate_car(*GOOD) / TASK.V
+    expect_failure(lab01.task1, *GOOD, T, v, words="unit step")
+    expect_failure(lab01.task1, *GOOD, T, np.exp(T), words="unstable")
 
 
 def test_task1_hints_at_a_coarse_integration():
-    v = simulate_car(1600.0, 1000.0) + 0.5 * (T > 31.0) * np.exp(-(T - 31.0))
-    expect_failure(lab01.task1, 1600.0, 1000.0, T, v, words="smaller step")
+    v = simulate_car(*GOOD) + 0.5 * (T > 31.0) * np.exp(-(T - 31.0))
+    expect_failure(lab01.task1, *GOOD, T, v, words="smaller step")
 
 
 def test_task1_rejects_a_short_time_vector():
     t = np.linspace(0.0, 20.0, 201)
-    expect_failure(lab01.task1, 1600.0, 1000.0, t, np.zeros_like(t), words="at least 60")
+    expect_failure(lab01.task1, *GOOD, t, np.zeros_like(t), words="at least 60")
 
 
 def test_task1_rejects_values_that_are_not_numbers():
-    expect_failure(lab01.task1, "fast", 1000.0, T, simulate_car(1600.0, 1000.0), words="Kp should be a single")
+    expect_failure(lab01.task1, "fast", 1000.0, T, simulate_car(*GOOD), words="Kp should be a single")
 
 
 def test_task2_accepts_the_steady_state_errors_of_p_control():
@@ -89,9 +132,12 @@ def test_task2_rejects_the_pi_response():
     expect_failure(lab01.task2, Kp, T, simulate_car(Kp, 1000.0), 4.0, 11.5, words="not the response")
 
 
-def test_task3_accepts_the_flat_road_error():
+def test_task3_accepts_the_flat_road_error_and_keeps_the_free_text_answer_out_of_its_verdict(capsys):
     Kp = 2500.0
     lab01.task3(Kp, T, simulate_car(Kp, 0.0, road=False), TASK.b * TASK.V / (TASK.b + Kp))
+    out = capsys.readouterr().out
+    assert out.startswith("✅ Task 3") and "2.76 m/s" in out
+    assert not any(word in out for word in ("infinite", "Kp ->", "b V / (b + Kp)", "never zero"))
 
 
 def test_task3_rejects_the_response_with_road_force_and_a_wrong_error():

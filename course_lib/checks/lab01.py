@@ -2,8 +2,10 @@
 
 The task (slides, lecture i): ``m dv/dt + b v + R(t) = tau`` with m = 1000 kg,
 b = 400 N s/m, and a road force R = 0 up to 30 s and 15000 N after it. The
-slides leave the commanded speed open; the lab uses a step to V = 20 m/s
-(72 km/h) and looks at the first 60 s.
+slides leave the commanded speed and the specification open; the lab commands
+a step to V = 20 m/s (72 km/h), looks at the first 60 s, and asks for a design
+that settles fast, gives way little on the hill, recovers from it and stays
+within the force an engine can deliver (:class:`CruiseTask`).
 """
 
 from __future__ import annotations
@@ -14,22 +16,29 @@ import control
 import numpy as np
 
 from .. import design, loops, models
-from . import Check, CheckFailed, as_number, as_signal
+from .answers import as_number, as_signal, as_time_grid
+from .compare import compare_signals
+from .verdict import Check
 
-__all__ = ["CruiseTask", "TASK", "reference_loop", "reference_response", "task1", "task2", "task3"]
+__all__ = ["CruiseTask", "TASK", "CruiseFigures", "reference_loop", "reference_response", "measure",
+           "task1", "task2", "task3"]
 
 
 @dataclass(frozen=True)
 class CruiseTask:
-    """Values of hands-on session 1 (SI units)."""
+    """Values of hands-on session 1 and the lab's specification for task 1 (SI units)."""
 
-    m: float = 1000.0        # kg
-    b: float = 400.0         # N s/m
-    R: float = 15000.0       # N, road force after t_R
-    t_R: float = 30.0        # s
-    V: float = 20.0          # m/s, commanded speed (the slides leave it open)
-    t_final: float = 60.0    # s
-    band: float = 0.02       # settling band, as a fraction of V
+    m: float = 1000.0             # kg
+    b: float = 400.0              # N s/m
+    R: float = 15000.0            # N, road force after t_R
+    t_R: float = 30.0             # s
+    V: float = 20.0               # m/s, commanded speed (the slides leave it open)
+    t_final: float = 60.0         # s
+    band: float = 0.02            # settling band, as a fraction of V
+    settling_time: float = 10.0   # s, at most: within the band for good after the step of V
+    max_dip: float = 7.0          # m/s, at most: the largest drop of the speed on the hill
+    recovery_time: float = 15.0   # s, at most: back within the band for good after the hill
+    max_force: float = 30000.0    # N, at most: the traction force the engine can deliver
 
     def car(self) -> control.StateSpace:
         """The car of the task."""
@@ -45,6 +54,31 @@ class CruiseTask:
 #: The hands-on values every check of lab 01 uses.
 TASK = CruiseTask()
 
+#: The grid on which :func:`measure` takes the figures of a design (10 ms steps).
+_FINE = np.linspace(0.0, TASK.t_final, 6001)
+
+
+@dataclass(frozen=True)
+class CruiseFigures:
+    """What the specification of task 1 looks at, measured on the model (``inf``: never).
+
+    Attributes
+    ----------
+    settling_time : float
+        s from the step of V until the speed stays within the band (measured before the hill).
+    dip : float
+        m/s, the largest drop of the speed below V after the road force switches on.
+    recovery_time : float
+        s from the road force until the speed stays within the band again.
+    peak_force : float
+        N, the largest traction force |tau| over the run.
+    """
+
+    settling_time: float
+    dip: float
+    recovery_time: float
+    peak_force: float
+
 
 def reference_loop(Kp: float, Ki: float) -> loops.ClosedLoop:
     """Closed cruise-control loop of the task with a PI controller (Ki = 0: P)."""
@@ -52,12 +86,47 @@ def reference_loop(Kp: float, Ki: float) -> loops.ClosedLoop:
                             disturbance_input="R", output="v")
 
 
+def _simulate(Kp: float, Ki: float, t, with_road_force: bool) -> np.ndarray:
+    system = reference_loop(Kp, Ki).to_statespace()
+    t = np.asarray(t, dtype=float)
+    return np.asarray(control.forced_response(system, timepts=t, inputs=TASK.inputs(t, with_road_force)).outputs)
+
+
 def reference_response(Kp: float, Ki: float, t, with_road_force: bool = True) -> np.ndarray:
     """Speed v(t) of the task's loop, simulated by python-control on the grid ``t``."""
-    system = reference_loop(Kp, Ki).to_statespace()
-    response = control.forced_response(system, timepts=np.asarray(t, dtype=float),
-                                       inputs=TASK.inputs(t, with_road_force))
-    return np.asarray(response.outputs[0])
+    return _simulate(Kp, Ki, t, with_road_force)[0]
+
+
+def _settled_after(t, v, start: float, stop: float) -> float:
+    """Time from ``start`` until ``v`` stays within the band of V up to ``stop`` (``inf``: not by then)."""
+    window = (t >= start) & (t <= stop)
+    outside = np.abs(v[window] - TASK.V) > TASK.band * TASK.V
+    if not outside.any():
+        return 0.0
+    last = int(np.nonzero(outside)[0][-1])
+    return float(t[window][last + 1] - start) if last + 1 < outside.size else float("inf")
+
+
+def measure(Kp, Ki) -> CruiseFigures:
+    """The figures of the specification for the PI gains ``Kp``, ``Ki``, from the task's model.
+
+    Parameters
+    ----------
+    Kp, Ki : float
+        PI gains in N s/m and N/m (the loop must be stable).
+
+    Returns
+    -------
+    CruiseFigures
+    """
+    speed, force, _error = _simulate(float(Kp), float(Ki), _FINE, with_road_force=True)
+    on_hill = _FINE > TASK.t_R
+    return CruiseFigures(
+        settling_time=_settled_after(_FINE, speed, 0.0, TASK.t_R),
+        dip=float(TASK.V - np.min(speed[on_hill])),
+        recovery_time=_settled_after(_FINE, speed, TASK.t_R, TASK.t_final),
+        peak_force=float(np.max(np.abs(force))),
+    )
 
 
 def _gains(Kp, Ki=0.0) -> tuple[float, float]:
@@ -65,26 +134,13 @@ def _gains(Kp, Ki=0.0) -> tuple[float, float]:
 
 
 def _time(t) -> np.ndarray:
-    t = as_signal("t", t)
-    if t[0] > 1e-9 or t[-1] < TASK.t_final - 1e-9 or np.any(np.diff(t) <= 0):
-        raise CheckFailed(
-            f"t should increase from 0 to at least {TASK.t_final:g} s, so that the road "
-            f"force at {TASK.t_R:g} s and its aftermath are seen; e.g. t = np.linspace(0, 60, 601)."
-        )
-    return t
+    return as_time_grid(t, TASK.t_final, f"the road force at {TASK.t_R:g} s and its aftermath are seen",
+                        "np.linspace(0, TASK.t_final, 601)")
 
 
-def _within_tube(v, expected, tolerance) -> tuple[bool, int]:
-    """Whether ``v`` follows ``expected`` within ``tolerance``, forgiving a one-sample time shift.
-
-    The one-sample tube either side forgives where exactly R switches on (t > 30 or t >= 30).
-    Returns the verdict and the index of the worst point.
-    """
-    neighbours = np.vstack([np.roll(expected, 1), expected, np.roll(expected, -1)])
-    neighbours[0, 0], neighbours[2, -1] = expected[0], expected[-1]
-    outside = np.maximum(neighbours.min(axis=0) - v, v - neighbours.max(axis=0))
-    worst = int(np.argmax(outside))
-    return bool(outside[worst] <= tolerance), worst
+def _within(v, expected, tolerance) -> bool:
+    """``v`` follows ``expected`` within ``tolerance``, forgiving where exactly R switches on (one sample)."""
+    return compare_signals(np.arange(v.size), v, expected, tolerance, shift=1).ok
 
 
 def _diagnose(t, v, Kp, Ki, with_road_force: bool) -> str:
@@ -103,23 +159,23 @@ def _diagnose(t, v, Kp, Ki, with_road_force: bool) -> str:
         flipped = (2 * reference_response(Kp, Ki, t, False) - reference_response(Kp, Ki, t, True))
         candidates.append((flipped, "R brakes the car: m dv/dt + b v + R = tau, so it enters with a minus sign"))
     for expected, hint in candidates:
-        if _within_tube(v, expected, 0.02 * max(1.0, float(np.max(np.abs(expected)))))[0]:
+        if _within(v, expected, 0.02 * max(1.0, float(np.max(np.abs(expected))))):
             return hint + "."
     return ("check when the road force switches on (30 s) and that u = C(V - v); if you integrate the ODE "
-            "yourself, use a smaller step or control.forced_response.")
+            "yourself, use a smaller step (forward Euler needs 0.01 s) or control.forced_response.")
 
 
 def _same_response(check: Check, t, v, Kp, Ki, with_road_force: bool) -> np.ndarray:
     v = as_signal("v", v, len(t))
     expected = reference_response(Kp, Ki, t, with_road_force)
     tolerance = 0.01 * max(TASK.V, float(np.max(np.abs(expected))))
-    close, worst = _within_tube(v, expected, tolerance)
+    result = compare_signals(t, v, expected, tolerance, shift=1)
     what = "with" if with_road_force else "without"
-    if not close:
+    if not result.ok:
         check.require(False, (
             f"your v(t) is not the response of the loop with Kp = {Kp:g}, Ki = {Ki:g} {what} the road "
-            f"force: at t = {t[worst]:.3g} s it is {v[worst]:.4g} m/s, the model gives "
-            f"{expected[worst]:.4g} m/s. Likely: {_diagnose(t, v, Kp, Ki, with_road_force)}"))
+            f"force: at t = {result.time:.3g} s it is {result.given:.4g} m/s, the model gives "
+            f"{result.expected:.4g} m/s. Likely: {_diagnose(t, v, Kp, Ki, with_road_force)}"))
     return expected
 
 
@@ -129,15 +185,42 @@ def _steady_state_error(Kp, Ki, with_road_force: bool) -> float:
     return float(TASK.V - (gain[0, 0] * TASK.V + gain[0, 1] * road))
 
 
+def _seconds(value: float) -> str:
+    return f"{value:.1f} s" if np.isfinite(value) else "never"
+
+
+def _require_specification(check: Check, figures: CruiseFigures) -> None:
+    band = f"{TASK.band:.0%} of V"
+    check.require(figures.settling_time <= TASK.settling_time,
+                  f"the speed settles within {band} after {_seconds(figures.settling_time)} (at most "
+                  f"{TASK.settling_time:g} s allowed): the loop is too slow, or rings too long.")
+    check.require(figures.dip <= TASK.max_dip,
+                  f"on the hill the speed drops by {figures.dip:.1f} m/s (at most {TASK.max_dip:g} m/s "
+                  "allowed): the loop gives way to the road force too easily.")
+    check.require(figures.recovery_time <= TASK.recovery_time,
+                  f"after the road force the speed is back within {band} after "
+                  f"{_seconds(figures.recovery_time)} (at most {TASK.recovery_time:g} s allowed): the "
+                  "integral part removes the error too slowly.")
+    check.require(figures.peak_force <= TASK.max_force,
+                  f"the traction force peaks at {figures.peak_force / 1e3:.1f} kN, more than the "
+                  f"{TASK.max_force / 1e3:g} kN the engine can deliver: look at the force the controller "
+                  "asks for right at the step of V.")
+
+
 def task1(Kp, Ki, t, v) -> None:
-    """Task 1: a PI design that is stable and holds V = 20 m/s before and after the hill.
+    """Task 1: a PI design that meets the specification of :class:`CruiseTask`.
+
+    The specification is checked on the model with the given gains: settling
+    time, largest dip on the hill, recovery after it, peak traction force. The
+    response ``v`` must be that of the loop on the student's own grid ``t``.
 
     Parameters
     ----------
     Kp, Ki : float
         The student's PI gains (N s/m and N/m).
     t, v : array_like
-        The student's simulated step response: time in s and speed in m/s.
+        The student's simulated response with the road force: time in s (from
+        0 to at least 60 s, any increasing grid) and speed in m/s.
     """
     with Check("Task 1 (PI cruise control)") as check:
         Kp, Ki = _gains(Kp, Ki)
@@ -146,19 +229,12 @@ def task1(Kp, Ki, t, v) -> None:
         check.require(loop.is_stable(), f"the closed loop is unstable (poles {np.round(loop.poles(), 3)}); "
                       "with m s^2 + (b + Kp) s + Ki it needs b + Kp > 0 and Ki > 0.")
         t = _time(t)
-        expected = _same_response(check, t, v, Kp, Ki, with_road_force=True)
-        band = TASK.band * TASK.V
-        before = (t >= 0.8 * TASK.t_R) & (t <= TASK.t_R)
-        check.require(np.all(np.abs(expected[before] - TASK.V) <= band),
-                      f"the speed is not within {TASK.band:.0%} of V = {TASK.V:g} m/s in the 6 s before the "
-                      "hill: make the loop faster (larger Kp and Ki).")
-        end = t >= TASK.t_final - 0.1 * (TASK.t_final - TASK.t_R)
-        check.require(np.all(np.abs(expected[end] - TASK.V) <= band),
-                      f"after the road force the speed is not back within {TASK.band:.0%} of V by "
-                      f"{TASK.t_final:g} s: raise Ki (the integral removes the error, but slowly when Ki is small).")
-        dip = TASK.V - float(np.min(expected[t > TASK.t_R]))
-        check.passed(f"stable, settles at {TASK.V:g} m/s and recovers from the road force "
-                     f"(dip of {dip:.2g} m/s).")
+        _same_response(check, t, v, Kp, Ki, with_road_force=True)
+        figures = measure(Kp, Ki)
+        _require_specification(check, figures)
+        check.passed(f"settles in {figures.settling_time:.1f} s, dips by {figures.dip:.1f} m/s on the hill "
+                     f"and is back within {TASK.band:.0%} {figures.recovery_time:.1f} s after it, with at most "
+                     f"{figures.peak_force / 1e3:.1f} kN of traction force.")
 
 
 def task2(Kp, t, v, error_before, error_after) -> None:
@@ -185,7 +261,7 @@ def task2(Kp, t, v, error_before, error_after) -> None:
                           f"{name} = {given:.4g} m/s does not follow from the model: set the derivatives "
                           "to zero in m dv/dt + (b + Kp) v + R = Kp V and solve for e = V - v.")
         check.passed(f"e_ss = {_steady_state_error(Kp, 0.0, False):.3g} m/s before and "
-                     f"{_steady_state_error(Kp, 0.0, True):.3g} m/s after the road force — never zero without Ki.")
+                     f"{_steady_state_error(Kp, 0.0, True):.3g} m/s after the road force.")
 
 
 def task3(Kp, t, v, error) -> None:
@@ -210,5 +286,4 @@ def task3(Kp, t, v, error) -> None:
         check.require(abs(given - expected) <= 1e-3 * max(1.0, abs(expected)),
                       f"error = {given:.4g} m/s does not follow from the model: set the derivatives to "
                       "zero in m dv/dt + (b + Kp) v = Kp V (no road force) and solve for e = V - v.")
-        check.passed(f"e_ss = b V / (b + Kp) = {expected:.3g} m/s on a flat road; "
-                     "only an infinite Kp would remove it.")
+        check.passed(f"e_ss = {expected:.3g} m/s on a flat road, as the model says.")
