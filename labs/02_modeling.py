@@ -36,6 +36,7 @@
 import control
 import matplotlib.pyplot as plt
 import numpy as np
+import scipy.optimize
 import scipy.special
 
 import course_lib
@@ -50,7 +51,8 @@ plots.use_course_style()
 # ## 1 Which model, and how detailed?
 #
 # Mechatronics and robotics join mechanics, electrics, hydraulics and software; a model of such a system
-# can start from any of three corners:
+# can start from any of three corners. (The slide "Which modeling approach for dynamic systems?" is a figure
+# that is lost from the extracted text; the table rebuilds its usual content — white, grey and black box.)
 #
 # | approach | built from | example |
 # |---|---|---|
@@ -146,10 +148,12 @@ plt.show()
 # Its two partial derivatives give the **valve coefficients** of the hydraulic model in section 4: the flow
 # gain $k_q = \partial Q / \partial z = K\sqrt{\Delta\bar p}$, and from
 # $\partial Q / \partial \Delta p = \bar z K / (2\sqrt{\Delta\bar p})$ the flow–pressure coefficient. (In the
-# lumped model $k_{qp} = -\partial Q/\partial P$ is taken with respect to the *load* pressure $P$; with the
-# supply split over two orifices, $\Delta p = (P_S - P)/2$, so $k_{qp} = \bar z K / (4\sqrt{\Delta\bar p})$ —
-# half the derivative below, and of the opposite sign. Both vanish at the valve null $\bar z = 0$.) Below,
-# both derivatives by formula and by central differences, and the linear model for a small and a large move.
+# lumped model the flow–pressure coefficient is taken with respect to the *load* pressure $P$: with the
+# supply split over two orifices, $\Delta p = (P_S - P)/2$, the derivative
+# $\partial Q/\partial P = -\bar z K / (4\sqrt{\Delta\bar p})$ is half the one below and of the opposite sign,
+# and $k_{qp} = -\partial Q/\partial P = \bar z K / (4\sqrt{\Delta\bar p})$ is positive. It vanishes at the valve
+# null $\bar z = 0$; the flow gain $k_q$ does not.) Below, both derivatives by formula and by central
+# differences, and the linear model for a small and a large move.
 
 # %%
 valve = lambda z, dp: z * K_orifice * np.sqrt(dp)
@@ -168,6 +172,9 @@ for dz, ddp in ((0.05, 5e5), (0.4, 40e5)):
 
 # %% [markdown]
 # ### 2.3 The gravity pendulum at two working points (Example 6)
+#
+# (The slides number this Example 6; there is no Example 5 in them — the numbering skips it, perhaps with a
+# lost figure.)
 #
 # A pendulum of mass $m$ on a rod of length $l$, with viscous friction $k$ on its path, obeys
 #
@@ -388,6 +395,9 @@ for name, response in (("linearized", linear_response), ("nonlinear ", nonlinear
     deviation = np.max(np.abs(both - separately))
     print(f"{name}: y[u1 + u2] = y[u1] + y[u2] within 1e-9 rad: {deviation < 1e-9}"
           + ("" if deviation < 1e-9 else f" (they differ by up to {deviation:.2f} rad)"))
+held = {name: np.degrees(np.arcsin(u / w0**2)) for name, u in (("u1", u1), ("u2", u2), ("u1 + u2", u1 + u2))}
+print(f"held angles: u1 {held['u1']:.2f} deg + u2 {held['u2']:.2f} deg = {held['u1'] + held['u2']:.2f} deg, "
+      f"but u1 + u2 holds {held['u1 + u2']:.2f} deg")
 
 # %%
 fig, ax = plt.subplots(figsize=(7.0, 3.2))
@@ -402,9 +412,53 @@ plt.show()
 
 # %% [markdown]
 # The torque $u_1 + u_2 = 0.8\,\omega_0^2$ holds the real pendulum at $\arcsin 0.8 = 53°$, the two
-# torques alone at $17°$ and $30°$, which add up to $48°$ only; the linear model adds $0.3 + 0.5$ rad of
+# torques alone at $17.5°$ and $30°$, which add up to $47°$ only; the linear model adds $0.3 + 0.5$ rad of
 # $\theta = u/\omega_0^2$ exactly.
 #
+# ### 3.1 Exercise: parameters from a measured response
+#
+# Because an LTI model is fixed by a few parameters, they can be tuned from measured responses, in the time
+# domain (a step, an impulse) as in the frequency domain (measured points of $|G(j\omega)|$ and
+# $\angle G(j\omega)$, which lab 03 takes from sine inputs). Here is a measurement: a step of the input,
+# applied to a plant that behaves like $k/(\tau s + 1)$, with measurement noise (`lab02.fit_data()`; the step
+# height is `FIT.step`).
+
+# %%
+FIT = lab02.FIT
+t_fit, y_fit = lab02.fit_data()
+print(f"{t_fit.size} samples over {t_fit[-1]:g} s, input step of height {FIT.step:g}")
+fig, ax = plt.subplots(figsize=(7.0, 3.0))
+ax.plot(t_fit, y_fit, ".", markersize=3, color="0.4", label="measured output")
+plots.time_axes(ax, "output y", "", "A measured step response (with noise)")
+ax.legend(loc="lower right")
+plt.show()
+
+# %% [markdown]
+# Find the static gain `k_fit` (output per unit of input) and the time constant `tau_fit` (in s). Read them off
+# the curve — the final value, the time at 63 % of the way — with care, since a single noisy sample can be off
+# by a lot; or fit the model to all samples at once by least squares, e.g. with `scipy.optimize.curve_fit`.
+# Plot your model over the data.
+
+# %% exercise="02.fit" tags=["exercise"]
+# BEGIN SOLUTION
+def step_model(t, k, tau):
+    return FIT.step * k * (1.0 - np.exp(-t / tau))
+
+
+(k_fit, tau_fit), _ = scipy.optimize.curve_fit(step_model, t_fit, y_fit, p0=[1.0, 1.0])
+fig, ax = plt.subplots(figsize=(7.0, 3.0))
+ax.plot(t_fit, y_fit, ".", markersize=3, color="0.4", label="measured output")
+ax.plot(t_fit, step_model(t_fit, k_fit, tau_fit), label=f"fit: k = {k_fit:.3g}, τ = {tau_fit:.3g} s")
+plots.time_axes(ax, "output y", "", "Least-squares fit of k/(τ s + 1)")
+ax.legend(loc="lower right")
+plt.show()
+# END SOLUTION
+print(f"k = {k_fit:.3g}, tau = {tau_fit:.3g} s")
+
+# %% grade={"id": "02.fit", "points": 2} tags=["check"]
+lab02.fit_exercise(k_fit, tau_fit)
+
+# %% [markdown]
 # ## 4 Application models
 #
 # ### 4.1 A joint with elasticity (joint stiffness $K$ and joint damping $G$)
@@ -428,7 +482,9 @@ for G_joint in (0.0, 2.0, 10.0):
     response = control.forced_response(joint, timepts=t_joint, inputs=np.ones_like(t_joint))
     deflection = response.outputs[0] - response.outputs[1]
     ax.plot(t_joint, 1e3 * deflection, label=f"G = {G_joint:g}")
-    print(f"G = {G_joint:4.1f}: poles {analysis.format_poles(joint.poles())}")
+    swing = joint.poles()[np.argmax(joint.poles().imag)]          # the pair of the two masses' oscillation
+    print(f"G = {G_joint:4.1f}: poles {analysis.format_poles(joint.poles())}; damping ratio of the "
+          f"oscillation {-swing.real / abs(swing):.3f}")
 plots.time_axes(ax, "deflection q − θ", "mrad", "Joint with elasticity: torque step u = 1")
 ax.legend()
 plt.show()
@@ -438,8 +494,10 @@ print(f"with G = 0 the poles are those of models.flexible_joint: {same}")
 
 # %% [markdown]
 # The deflection settles where the spring passes on the torque the load's damping needs,
-# $K(q - \theta) = D\dot\theta$. The joint damping $G$ is what damps the oscillation of the two masses
-# against each other.
+# $K(q - \theta) = D\dot\theta$. The joint damping $G$ adds to the damping of the two masses' oscillation
+# against each other — the damping ratio rises from 0.042 with $G = 0$ to 0.097 with $G = 2$ and 0.32 with
+# $G = 10$ (printed above) — but it is not the only damping: with $G = 0$ the drive's and the load's own
+# damping $d$ and $D$ still damp the swing, slowly.
 #
 # ### 4.2 The DC motor (a system of second order)
 #
@@ -577,7 +635,16 @@ plt.show()
 H1 = models.rigid_joint_velocity()
 H2 = models.flexible_joint_velocity(K=100.0)
 H3 = models.flexible_joint_velocity(K=1e5)
-w_bode = np.logspace(-1, 4, 600)
+
+
+def around_resonances(w, *systems, points=201):
+    """w with dense points within five half-widths of each lightly damped pole pair (the peaks)."""
+    extra = [abs(p) * (1.0 + np.linspace(-5.0, 5.0, points) * -p.real / abs(p))
+             for system in systems for p in system.poles() if p.imag > 0]
+    return np.unique(np.concatenate([w, *extra]))
+
+
+w_bode = around_resonances(np.logspace(-1, 4, 600), H2, H3)
 fig, (ax_mag, ax_phase) = plt.subplots(2, 1, figsize=(7.5, 4.6), sharex=True)
 styles = {"H1: rigid": dict(color="0.6", linewidth=4.0), "H2: K = 100 (low)": dict(color="C1"),
           "H3: K = 1e5 (high)": dict(color="C0", linestyle="--")}
@@ -592,6 +659,9 @@ for K in (100.0, 1e5):
     print(f"K = {K:8.0f}: resonance near sqrt(K (m + M)/(m M)) = {np.sqrt(K * 1.5 / 0.5):6.1f} rad/s; "
           f"poles {analysis.format_poles(models.flexible_joint_velocity(K=K).poles())}")
 print(f"rigid corner (d + D)/(m + M) = {11 / 1.5:.2f} rad/s")
+peak = np.abs(H3[0, 0].frequency_response(w_bode).complex / H1[0, 0].frequency_response(w_bode).complex)
+print(f"H3 above H1: at most {20 * np.log10(peak.max()):.1f} dB, at {w_bode[np.argmax(peak)]:.0f} rad/s "
+      f"(on 600 log-spaced points alone: {20 * np.log10(np.max(peak[np.isin(w_bode, np.logspace(-1, 4, 600))])):.1f} dB)")
 
 # %%
 t_flex = np.linspace(0.0, 1.5, 1501)
@@ -604,9 +674,15 @@ ax.legend()
 plt.show()
 
 # %% [markdown]
-# The stiff joint's response cannot be told from the rigid one's; the soft joint's oscillates. A controller
-# that is fast compared with the resonance will excite it: that is when the fourth-order model is needed.
-# Drag the stiffness below (the dashed lines are the rigid model $H_1$).
+# In the **step response** the stiff joint cannot be told from the rigid one; the soft joint's oscillates.
+# The **Bode plot** tells all three apart: the stiff joint $H_3$ has a sharp resonance peak, 41 dB above $H_1$
+# at 548 rad/s (printed above; the grid is refined around the peaks, which 600 log-spaced points alone cut
+# short). That is the slides' point about a "hidden" elasticity: invisible in the step response, it is still
+# there, and a controller fast enough to reach its frequency will excite it. Then the flexible model is
+# needed — fourth order in the positions; as a velocity model, as here, it has three states
+# ($\dot\theta$, $\dot q$ and the deflection $\theta - q$), because the velocities do not depend on where the
+# joint stands: the position integrator is dropped. Drag the stiffness below (the dashed lines are the rigid
+# model $H_1$).
 
 # %% tags=["nbval-ignore-output"]
 widgets.system_explorer(
@@ -642,9 +718,10 @@ print(TASK)
 # Build the motor from four blocks and two summing junctions, wired by signal names with
 # `control.interconnect`: the armature $i = \frac{1}{Ls + R}(u - e_b)$, the torque constant $\tau_m = \Psi i$,
 # the rotor $\omega = \frac{1}{Js + B}(\tau_m - M_L)$ and the back-EMF $e_b = \Psi\omega$. Give it the inputs
-# `u`, `M_L` and the output `omega`, and call it `motor_blocks`. *Hint:*
-# `control.tf(num, den, inputs="...", outputs="...")` names a block's signals;
-# `control.summing_junction(inputs=["u", "-e_b"], output="v_L")` subtracts.
+# `u`, `M_L` and the output `omega`, and call it `motor_blocks`. The check wants the block diagram itself
+# (a ready-made model or a single transfer function is not one) and compares both channels, from `u` and
+# from `M_L` to `omega`. *Hint:* `control.tf(num, den, inputs="...", outputs="...", name="...")` names a block
+# and its signals; `control.summing_junction(inputs=["a", "-b"], output="c")` forms $c = a - b$.
 
 # %% exercise="02.task1" tags=["exercise"]
 # BEGIN SOLUTION
@@ -668,8 +745,8 @@ lab02.task1(motor_blocks)
 #
 # Write the transfer function $\omega(s)/u(s)$ of section 4.2 with the task's values as `G` (`control.tf`), and
 # the state-space model as `motor_ss = control.ss(A, B, C, D)` with the matrices written out from the two
-# equations: states $(i, \omega)$ in this order, inputs $(u, M_L)$, output $\omega$. (Compare it with
-# `models.dc_motor` afterwards, not before.)
+# equations: states $(i, \omega)$ in this order, inputs $(u, M_L)$ (named so, or in this order), output
+# $\omega$. The check compares both channels, from $u$ and from $M_L$, and the matrices $A$ and $B$.
 
 # %% exercise="02.task2" tags=["exercise"]
 # BEGIN SOLUTION
@@ -688,7 +765,8 @@ lab02.task2(G, motor_ss)
 # ### Task 3 — the step responses compared
 #
 # Simulate a 1 V step of $u$ (and $M_L = 0$) on `t = np.linspace(0, TASK.t_final, 1001)` with both models:
-# `omega_blocks` from `motor_blocks`, `omega_model` from `G` (or `motor_ss`). Plot both, and their difference.
+# `omega_blocks` from `motor_blocks`, `omega_model` from `G` (or `motor_ss`), each simulated on its own. Plot
+# both, and their difference.
 
 # %% exercise="02.task3" tags=["exercise"]
 # BEGIN SOLUTION
@@ -736,27 +814,36 @@ widgets.system_explorer(
 # Derive the condition from the characteristic polynomial (the denominator of section 4.2) and write it as a
 # function `is_oscillatory(R, L, psi, B, J)` that returns `True` or `False`. Then give a physically plausible
 # parameter set `oscillatory_params` (a dict with the keys `R, L, psi, B, J`) whose step response oscillates.
-# Keep the values realistic: resistances from hundredths of an ohm to tens of ohms, an inductance between
-# microhenries and a henry with $L/R$ at most 0.1 s, some friction — and a damping ratio of at least 0.05.
+# Keep the motor realistic; the check tests the values one by one *and* together, as a datasheet would:
+# resistances from hundredths of an ohm to tens of ohms, an inductance between microhenries and a henry with
+# an electrical time constant $L/R$ of at most 0.1 s (a series choke included), a mechanical time constant
+# $JR/\Psi^2$ of at least 1 ms (datasheets list a few to tens of milliseconds), and a torque constant that
+# fits the rotor, $\Psi/J$ between 1 and $10^6$ rad/s² per ampere. And let it oscillate visibly: a damping
+# ratio of at most 0.7 (an overshoot of at least 4.6 %).
 
 # %% exercise="02.task4" tags=["exercise"]
 # BEGIN SOLUTION
 def is_oscillatory(R, L, psi, B, J):
-    # L J s^2 + (J R + B L) s + B R + psi^2 has complex roots when its discriminant is negative.
-    # For small B this reads J R / psi^2 < 4 L / R: the mechanical time constant tau_m below four
-    # electrical ones tau_e, so that energy swings between the inductance and the inertia.
+    # L J s^2 + (J R + B L) s + B R + psi^2 has complex roots when its discriminant is negative,
+    # (J R + B L)^2 < 4 L J (B R + psi^2), or, divided by (L J)^2: (R/L - B/J)^2 < 4 psi^2 / (L J).
+    # Without friction (B = 0) this is J R / psi^2 < 4 L / R: the mechanical time constant tau_m below four
+    # electrical ones tau_e -- the approximation usually quoted, exact only for B = 0.
     return (J * R + B * L) ** 2 < 4 * L * J * (B * R + psi**2)
 
 
-# A small coreless (ironless-rotor) motor: the same winding with a rotor 250 times lighter, and its
-# bearing friction smaller with it; zeta = 0.4, about 25 % overshoot. Other ways: a choke (L = 20 mH),
-# a larger, low-resistance motor (R = 0.1 ohm: tau_m ~ R falls, tau_e ~ 1/R grows), a stronger magnet.
-oscillatory_params = {"R": 1.0, "L": 2e-4, "psi": 0.04, "B": 1e-6, "J": 2e-7}
-fast_motor = models.dc_motor(**oscillatory_params)
-t4 = np.linspace(0.0, 0.004, 801)
+# The task's motor behind a series choke of 30 mH (with 0.1 ohm of its own): tau_e = L/R grows from 0.2 ms
+# to 27 ms, above tau_m / 4 = 8 ms. Are such motors real? Oscillation is rare in practice: real motors,
+# coreless ones too, have tau_e far below tau_m / 4 (their datasheets give tau_m of a few ms and tau_e well
+# under one), and a DC motor on its own is overdamped. It happens when inductance is added -- a smoothing
+# choke in a thyristor drive -- or in large, low-resistance motors, where tau_m ~ R falls and tau_e ~ 1/R
+# grows. (A rotor hundreds of times lighter with the same winding would do it too, but no real motor has
+# such a short tau_m.)
+oscillatory_params = {"R": 1.1, "L": 0.03, "psi": 0.04, "B": 1e-4, "J": 5e-5}
+choke_motor = models.dc_motor(**oscillatory_params)
+t4 = np.linspace(0.0, 0.4, 801)
 fig, ax = plt.subplots(figsize=(7.0, 3.0))
-ax.plot(t4 * 1e3, control.forced_response(fast_motor, timepts=t4, inputs=[np.ones_like(t4), 0 * t4]).outputs[0])
-plots.time_axes(ax, "speed ω", "rad/s", "Task 4: a light rotor, J = 2e-7 kg m²", xlabel="time t in ms")
+ax.plot(t4 * 1e3, control.forced_response(choke_motor, timepts=t4, inputs=[np.ones_like(t4), 0 * t4]).outputs[0])
+plots.time_axes(ax, "speed ω", "rad/s", "Task 4: the task's motor behind a 30 mH choke", xlabel="time t in ms")
 plt.show()
 # END SOLUTION
 print(f"task values oscillatory: {is_oscillatory(**TASK.parameters())}; "
@@ -765,6 +852,10 @@ print(f"task values oscillatory: {is_oscillatory(**TASK.parameters())}; "
 
 # %% grade={"id": "02.task4", "points": 3} tags=["check"]
 lab02.task4(is_oscillatory, oscillatory_params)
+
+# %% [markdown]
+# *Your answer (double-click to edit):* are such motors real? When does a real drive's speed oscillate, and
+# what does your motor have that a usual one does not?
 
 # %% [markdown]
 # ## Key takeaways
@@ -781,4 +872,6 @@ lab02.task4(is_oscillatory, oscillatory_params)
 #   while the joint's resonance lies far above the frequencies of interest.
 # - Whether a second-order model oscillates is a question about its poles: complex when the discriminant of its
 #   characteristic polynomial is negative — for the DC motor a matter of how its electrical and mechanical time
-#   constants compare.
+#   constants compare, and in practice a rare case: a DC motor on its own is overdamped.
+# - A model's parameters can be fitted to a measured response; least squares over all samples beats reading one
+#   noisy point.

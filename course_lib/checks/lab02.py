@@ -5,7 +5,11 @@ The task (slides, lecture ii): the DC motor ``L di/dt + R i = u - psi omega``,
 psi = 0.04 V s/rad, B = 0.0001 N m s/rad and J = 0.00005 kg m^2. (1) build it
 from blocks, the Simulink way; (2) as a transfer function and a state-space
 model; (3) compare the step responses of both; (4) can the parameters make the
-response oscillatory?
+response oscillatory? Both channels count: the voltage ``u`` and the load
+torque ``M_L`` to the speed ``omega``.
+
+Section 3 of the lab adds an exercise: fit the gain and time constant of a
+first-order model to a noisy measured step response (:func:`fit_exercise`).
 """
 
 from __future__ import annotations
@@ -16,10 +20,12 @@ import control
 import numpy as np
 
 from .. import analysis, models
-from . import Check, CheckFailed, as_number, as_signal
+from .answers import as_channel, as_function, as_number, as_signal, as_system, as_time_grid
+from .compare import agreement, compare_systems
+from .verdict import Check, CheckFailed
 
-__all__ = ["MotorTask", "TASK", "motor_poles", "reference_step", "task1", "task2", "task3", "task4",
-           "PLAUSIBLE"]
+__all__ = ["MotorTask", "TASK", "motor_poles", "damping_ratio", "reference_step", "task1", "task2", "task3",
+           "task4", "PLAUSIBLE", "MAX_DAMPING", "FitExercise", "FIT", "fit_data", "fit_exercise"]
 
 
 @dataclass(frozen=True)
@@ -43,10 +49,18 @@ class MotorTask:
         """The motor of the task (states ``(i, omega)``, inputs ``(u, M_L)``, output ``omega``)."""
         return models.dc_motor(**self.parameters())
 
+    def denominator(self) -> list[float]:
+        """``L J s^2 + (J R + B L) s + B R + psi^2``, highest power first."""
+        R, L, psi, B, J = (self.R, self.L, self.psi, self.B, self.J)
+        return [L * J, J * R + B * L, B * R + psi**2]
+
     def speed_tf(self) -> control.TransferFunction:
         """``omega(s)/u(s) = psi / (L J s^2 + (J R + B L) s + B R + psi^2)`` of the slides."""
-        R, L, psi, B, J = (self.R, self.L, self.psi, self.B, self.J)
-        return control.tf([psi], [L * J, J * R + B * L, B * R + psi**2])
+        return control.tf([self.psi], self.denominator())
+
+    def load_tf(self) -> control.TransferFunction:
+        """``omega(s)/M_L(s) = -(L s + R) / (L J s^2 + (J R + B L) s + B R + psi^2)``."""
+        return control.tf([-self.L, -self.R], self.denominator())
 
 
 #: The hands-on values every check of lab 02 uses.
@@ -54,16 +68,27 @@ TASK = MotorTask()
 
 #: Ranges a real DC motor's parameters lie in (SI units), from micro-motors to a few kilowatts.
 PLAUSIBLE = {"R": (0.01, 50.0), "L": (1e-6, 1.0), "psi": (1e-3, 10.0), "B": (0.0, 1.0), "J": (1e-8, 10.0)}
-#: Across parameters: some damping (a real motor has friction and eddy losses), and an electrical time
-#: constant L/R of at most this many seconds.
-MIN_DAMPING, MAX_ELECTRICAL_TIME_CONSTANT = 0.05, 0.1
-
-_W = np.logspace(0, 6, 31)
+_UNITS = {"R": "ohm", "L": "H", "psi": "V s/rad", "B": "N m s/rad", "J": "kg m^2"}
+#: Across parameters: an electrical time constant L/R of at most this many seconds (a choke included) ...
+MAX_ELECTRICAL_TIME_CONSTANT = 0.1
+#: ... a mechanical time constant J R / psi^2 of at least this (datasheets: a few ms to tens of ms) ...
+MIN_MECHANICAL_TIME_CONSTANT = 1e-3
+#: ... and an acceleration per ampere psi / J (rad/s^2 per A) in this range, from large drives to micro-motors.
+#: (Together the two time-constant bounds keep the damping ratio above 0.05: zeta >= sqrt(J R/psi^2 / (L/R)) / 2.)
+ACCELERATION_PER_AMPERE = (1.0, 1e6)
+#: A response oscillates visibly (an overshoot of at least 4.6 %) for a damping ratio up to this.
+MAX_DAMPING = 0.7
 
 
 def motor_poles(R, L, psi, B, J) -> np.ndarray:
     """Roots of the characteristic polynomial ``L J s^2 + (J R + B L) s + B R + psi^2``."""
     return np.roots([L * J, J * R + B * L, B * R + psi**2])
+
+
+def damping_ratio(R, L, psi, B, J) -> float:
+    """Damping ratio of the motor's two poles (at least 1 when they are real)."""
+    a, b, c = L * J, J * R + B * L, B * R + psi**2
+    return float(b / (2.0 * np.sqrt(a * c)))
 
 
 def reference_step(t) -> np.ndarray:
@@ -73,26 +98,8 @@ def reference_step(t) -> np.ndarray:
     return np.asarray(response.outputs).reshape(-1)
 
 
-def _speed_channel(system, name: str) -> control.LTI:
-    """The channel from the voltage ``u`` to the speed ``omega`` of the student's system."""
-    if not isinstance(system, control.LTI):
-        raise CheckFailed(f"{name} should be a python-control system (control.tf, control.ss or "
-                          f"control.interconnect), got {type(system).__name__}.")
-    if system.ninputs == 1 and system.noutputs == 1:
-        return system
-    inputs, outputs = system.input_labels, system.output_labels
-    if "u" not in inputs or "omega" not in outputs:
-        raise CheckFailed(f"{name} has inputs {inputs} and outputs {outputs}: name the voltage input 'u' "
-                          "and the speed output 'omega' (or give a system with one input and one output).")
-    return system[outputs.index("omega"), inputs.index("u")]
-
-
-def _response(system) -> np.ndarray:
-    return np.asarray(system.frequency_response(_W).complex).reshape(-1)
-
-
-def _diagnose(given: control.LTI) -> str:
-    """A hint naming the typical mistake whose frequency response the wrong model has."""
+def _speed_mistake(given: control.LTI) -> str:
+    """A hint naming the typical mistake whose behaviour the wrong u -> omega channel has."""
     R, L, psi, B, J = (TASK.R, TASK.L, TASK.psi, TASK.B, TASK.J)
     mistakes = {
         "the back-EMF psi*omega is added to the voltage instead of subtracted (positive feedback)":
@@ -103,45 +110,76 @@ def _diagnose(given: control.LTI) -> str:
         "L and R are swapped in the armature: it is 1/(L s + R)": ([psi], [R * J, L * J + B * R, B * L + psi**2]),
         "the term B L of the s coefficient J R + B L is missing": ([psi], [L * J, J * R, B * R + psi**2]),
     }
-    with np.errstate(all="ignore"):
-        response = _response(given)
-        for mistake, (num, den) in mistakes.items():
-            wrong = _response(control.tf(num, den))
-            if np.all(np.isfinite(response)) and np.max(np.abs(response - wrong) / np.abs(wrong)) <= 1e-3:
-                return f"it looks as if {mistake}."
-        gain = complex(np.asarray(given.frequency_response([1e-6]).complex).reshape(-1)[0])
-    expected = float(np.real(control.dcgain(TASK.speed_tf())))
-    if abs(gain - expected) <= 1e-3 * abs(expected):
+    for mistake, (num, den) in mistakes.items():
+        if compare_systems(given, control.tf(num, den), _W).same(1e-3):
+            return f"it looks as if {mistake}."
+    comparison = compare_systems(given, TASK.speed_tf(), _W)
+    if abs(comparison.dc_gain - comparison.expected_dc_gain) <= 1e-3 * abs(comparison.expected_dc_gain):
         return ("its static gain is right but its dynamics are not: compare the coefficients of the "
                 "denominator with L J, J R + B L and B R + psi^2.")
-    return (f"its static gain is {abs(gain):.4g} rad/(V s), the motor's {expected:.4g}. Check each block: "
-            "armature 1/(L s + R) from u - psi*omega to i, torque psi*i, rotor 1/(J s + B) from the torque "
-            "to omega, and the task's values.")
+    return (f"its static gain is {abs(comparison.dc_gain):.4g} rad/(V s), the motor's "
+            f"{comparison.expected_dc_gain:.4g}. Check each block: armature 1/(L s + R) from u - psi*omega to "
+            "i, torque psi*i, rotor 1/(J s + B) from the torque to omega, and the task's values.")
 
 
-def _require_motor(check: Check, system, name: str) -> control.LTI:
-    channel = _speed_channel(system, name)
-    given = _response(channel)
-    expected = _response(TASK.speed_tf())
-    error = np.max(np.abs(given - expected) / np.abs(expected)) if np.all(np.isfinite(given)) else np.inf
-    check.require(error <= 1e-6, f"{name} is not the DC motor of the task from u to omega: " + _diagnose(channel))
-    return channel
+def _load_mistake(given: control.LTI) -> str:
+    """A hint for a wrong M_L -> omega channel."""
+    if compare_systems(given, -TASK.load_tf(), _W).same(1e-3):
+        return ("it looks as if the load torque drives the rotor: M_L brakes it, so it enters the torque "
+                "sum with a minus sign, J domega/dt + B omega = psi i - M_L.")
+    return ("the load torque acts on the rotor 1/(J s + B) (with a minus sign), and the speed it costs "
+            "feeds back through the back-EMF and the armature: check where M_L enters.")
+
+
+#: Frequencies (rad/s) on which the motor's channels are compared: beyond both poles on each side.
+_W = np.logspace(0, 6, 31)
+
+
+def _require_channels(check: Check, system: control.LTI, name: str, speed=None, load=None) -> control.LTI:
+    """Require both channels of ``system`` to be the motor's; returns the u -> omega channel."""
+    speed = as_channel(name, system, "u", "omega") if speed is None else speed
+    check.require(compare_systems(speed, TASK.speed_tf(), _W).same(1e-6),
+                  f"{name} is not the DC motor of the task from u to omega: " + _speed_mistake(speed))
+    if load is not None:
+        check.require(compare_systems(load, TASK.load_tf(), _W).same(1e-6),
+                      f"{name} is right from u to omega but not from the load torque M_L to omega: "
+                      + _load_mistake(load))
+    return speed
 
 
 def task1(motor_blocks) -> None:
-    """Task 1: the motor as an interconnection of blocks (the Simulink way).
+    """Task 1: the motor as an interconnection of named blocks (the Simulink way).
 
     Parameters
     ----------
-    motor_blocks : control.LTI
-        The interconnected system, from the voltage ``u`` to the speed ``omega``
-        (named so when it has more inputs or outputs).
+    motor_blocks : control.InterconnectedSystem
+        The blocks wired by ``control.interconnect``, with the inputs ``u``
+        (voltage) and ``M_L`` (load torque) and the output ``omega``.
     """
     with Check("Task 1 (motor from blocks)") as check:
-        channel = _require_motor(check, motor_blocks, "motor_blocks")
-        poles = channel.poles() if isinstance(channel, control.StateSpace) else control.ss(channel).poles()
-        kind = "interconnection" if isinstance(motor_blocks, control.InterconnectedSystem) else "system"
-        check.passed(f"your {kind} is the DC motor: poles {analysis.format_poles(poles)} 1/s.")
+        as_system("motor_blocks", motor_blocks, (control.InterconnectedSystem,),
+                  "blocks wired by their signal names with control.interconnect")
+        dynamic = [block for block in motor_blocks.syslist if block.nstates > 0]
+        check.require(len(dynamic) >= 2,
+                      f"motor_blocks has {len(dynamic)} block(s) with dynamics: the armature and the rotor "
+                      "are two blocks of their own, wired with the torque constant and the back-EMF.")
+        speed = as_channel("motor_blocks", motor_blocks, "u", "omega")
+        load = as_channel("motor_blocks", motor_blocks, "M_L", "omega")
+        _require_channels(check, motor_blocks, "motor_blocks", speed, load)
+        poles = control.ss(speed).poles()
+        check.passed(f"your {len(motor_blocks.syslist)} blocks make the DC motor from u and from M_L: poles "
+                     f"{analysis.format_poles(poles)} 1/s.")
+
+
+def _motor_channels(motor: control.StateSpace) -> tuple[control.LTI, control.LTI]:
+    """The channels u -> omega and M_L -> omega of a state-space answer (named, or in the order (u, M_L))."""
+    if motor.ninputs != 2 or motor.noutputs != 1:
+        raise CheckFailed(f"motor has {motor.ninputs} input(s) and {motor.noutputs} output(s): the task asks "
+                          "for the two inputs (u, M_L) — the load torque is an input too — and the output omega.")
+    if {"u", "M_L"} <= set(motor.input_labels):
+        return (as_channel("motor", motor, "u", motor.output_labels[0]),
+                as_channel("motor", motor, "M_L", motor.output_labels[0]))
+    return motor[0, 0], motor[0, 1]
 
 
 def task2(G, motor) -> None:
@@ -152,36 +190,30 @@ def task2(G, motor) -> None:
     G : control.TransferFunction
         ``omega(s)/u(s)`` written from the slides' formula.
     motor : control.StateSpace
-        The state-space model (e.g. ``models.dc_motor`` with the task's values).
+        The state-space model with the matrices written out: states
+        ``(i, omega)``, inputs ``(u, M_L)`` (named so, or in this order),
+        output ``omega``.
     """
     with Check("Task 2 (transfer function and state space)") as check:
-        check.require(isinstance(G, control.TransferFunction),
-                      f"G should be a transfer function (control.tf), got {type(G).__name__}.")
-        check.require(isinstance(motor, control.StateSpace),
-                      f"motor should be a state-space model (control.ss or models.dc_motor), got "
-                      f"{type(motor).__name__}.")
-        _require_motor(check, G, "G")
-        _require_motor(check, motor, "motor")
-        reference = models.dc_motor(**TASK.parameters())
+        as_system("G", G, (control.TransferFunction,), "a transfer function (control.tf)")
+        as_system("motor", motor, (control.StateSpace,), "a state-space model (control.ss)")
+        _require_channels(check, G, "G", speed=G if G.ninputs == G.noutputs == 1 else None)
+        speed, load = _motor_channels(motor)
+        _require_channels(check, motor, "motor", speed, load)
+        reference = TASK.motor()
         check.require(motor.nstates == 2 and np.allclose(motor.A, reference.A, rtol=1e-9),
                       "motor has the right behaviour but not the states (i, omega) in this order: row 1 is "
                       "L di/dt = -R i - psi omega + u, row 2 is J domega/dt = psi i - B omega - M_L.")
+        B = np.asarray(motor.B)
+        if not {"u", "M_L"} <= set(motor.input_labels):
+            B = B[:, :2]
+        check.require(np.allclose(B, reference.B, rtol=1e-9, atol=0.0),
+                      "motor has the right A but not the input matrix B of the states (i, omega): column 1 "
+                      "holds how u enters di/dt and domega/dt, column 2 how M_L does.")
         gain = float(np.real(control.dcgain(TASK.speed_tf())))
-        check.passed(f"G(s) and the state-space model are the same motor; static gain "
-                     f"psi/(B R + psi^2) = {gain:.4g} rad/(V s).")
-
-
-#: Agreement levels a verdict may name (words, so that they print the same everywhere).
-_BOUNDS = ((1e-9, "1e-9"), (1e-6, "1e-6"), (1e-3, "1e-3"))
-
-
-def _time(t) -> np.ndarray:
-    t = as_signal("t", t)
-    settle = 0.15
-    if abs(t[0]) > 1e-12 or t[-1] < settle or np.any(np.diff(t) <= 0):
-        raise CheckFailed(f"t should increase from 0 to at least {settle:g} s, so that the step response "
-                          f"has settled; e.g. t = np.linspace(0, TASK.t_final, 1001).")
-    return t
+        load_gain = float(np.real(control.dcgain(TASK.load_tf())))
+        check.passed(f"G(s) and the state-space model are the same motor; static gains "
+                     f"{gain:.4g} rad/(V s) from u and {load_gain:.4g} rad/(N m s) from M_L.")
 
 
 def task3(t, omega_blocks, omega_model) -> None:
@@ -193,27 +225,33 @@ def task3(t, omega_blocks, omega_model) -> None:
         Time points in s, from 0.
     omega_blocks, omega_model : array_like
         Speed in rad/s of the block model (task 1) and of the transfer
-        function or state-space model (task 2) at ``t``.
+        function or state-space model (task 2) at ``t``, each simulated on its own.
     """
     with Check("Task 3 (step responses compared)") as check:
-        t = _time(t)
+        t = as_time_grid(t, 0.15, "the step response has settled", "np.linspace(0, TASK.t_final, 1001)")
         expected = reference_step(t)
         final = float(expected[-1])
+        signals = {}
         for name, given in (("omega_blocks", omega_blocks), ("omega_model", omega_model)):
-            given = as_signal(name, given, t.size)
-            error = np.abs(given - expected)
+            signals[name] = as_signal(name, given, t.size)
+            error = np.abs(signals[name] - expected)
             worst = int(np.argmax(error))
             check.require(
                 error[worst] <= 5e-3 * abs(final),
                 f"{name} is not the motor's response to a 1 V step: at t = {t[worst]:.3g} s it is "
-                f"{given[worst]:.4g} rad/s, the model gives {expected[worst]:.4g} rad/s. Simulate the u -> omega "
-                "channel with a unit step (control.step_response or control.forced_response).")
-        difference = float(np.max(np.abs(np.asarray(omega_blocks, float).reshape(-1)
-                                          - np.asarray(omega_model, float).reshape(-1))))
-        relative = difference / abs(final)
-        agreement = next((f"within {text}" for bound, text in _BOUNDS if relative < bound),
-                         f"to {relative:.1g}")
-        check.passed(f"both responses settle at {final:.4g} rad/s and agree {agreement} of the final value.")
+                f"{signals[name][worst]:.4g} rad/s, the model gives {expected[worst]:.4g} rad/s. Simulate the "
+                "u -> omega channel with a unit step (control.step_response or control.forced_response).")
+        difference = float(np.max(np.abs(signals["omega_blocks"] - signals["omega_model"])))
+        check.require(not _is_copy(signals["omega_blocks"], signals["omega_model"]),
+                      "omega_blocks and omega_model are the very same numbers: simulate the block model of "
+                      "task 1 and the model of task 2 each on its own, so that the comparison says something.")
+        check.passed(f"both responses settle at {final:.4g} rad/s and agree "
+                     f"{agreement(difference / abs(final))} of the final value.")
+
+
+def _is_copy(first, second) -> bool:
+    """Whether two answers are the same numbers bit for bit (one simulation handed in twice)."""
+    return bool(np.array_equal(first, second))
 
 
 def _sample_motors(count: int = 80, seed: int = 2) -> list[dict]:
@@ -234,50 +272,126 @@ def _oscillatory(values: dict) -> bool:
     return bool(np.any(np.abs(motor_poles(**values).imag) > 0.0))
 
 
+def _require_condition(check: Check, is_oscillatory) -> int:
+    as_function("is_oscillatory", is_oscillatory, "of (R, L, psi, B, J) that returns True or False")
+    samples = _sample_motors()
+    for values in samples:
+        try:
+            verdict = bool(is_oscillatory(**values))
+        except TypeError as error:
+            raise CheckFailed(f"is_oscillatory(R=..., L=..., psi=..., B=..., J=...) failed: {error}") from None
+        shown = ", ".join(f"{k} = {v:.3g}" for k, v in values.items())
+        check.require(verdict == _oscillatory(values),
+                      f"is_oscillatory says {verdict} for {shown}, but its poles are "
+                      f"{analysis.format_poles(motor_poles(**values))}. The poles are complex when the "
+                      "discriminant of L J s^2 + (J R + B L) s + B R + psi^2 is negative.")
+    return len(samples)
+
+
+def _require_plausible(check: Check, params) -> dict:
+    check.require(isinstance(params, dict) and set(params) == set(PLAUSIBLE),
+                  f"params should be a dict with the keys {sorted(PLAUSIBLE)}.")
+    values = {name: as_number(f"params[{name!r}]", value) for name, value in params.items()}
+    for name, (low, high) in PLAUSIBLE.items():
+        unit = _UNITS[name]
+        check.require(low <= values[name] <= high and (values[name] > 0 or name == "B"),
+                      f"{name} = {values[name]:.3g} {unit} is outside what real DC motors have "
+                      f"({low:g} to {high:g} {unit}).")
+    R, L, psi, J = values["R"], values["L"], values["psi"], values["J"]
+    check.require(L / R <= MAX_ELECTRICAL_TIME_CONSTANT,
+                  f"L/R = {L / R:.3g} s: an armature that slow is not a real motor "
+                  f"(at most {MAX_ELECTRICAL_TIME_CONSTANT:g} s, a series choke included).")
+    check.require(J * R / psi**2 >= MIN_MECHANICAL_TIME_CONSTANT,
+                  f"the mechanical time constant J R/psi^2 = {1e3 * J * R / psi**2:.3g} ms is shorter than any "
+                  f"real motor's (datasheets: at least about {1e3 * MIN_MECHANICAL_TIME_CONSTANT:g} ms): this "
+                  "rotor is too light, or the magnet too strong, for its winding.")
+    low, high = ACCELERATION_PER_AMPERE
+    check.require(low <= psi / J <= high,
+                  f"psi/J = {psi / J:.3g} rad/s^2 per ampere: a torque constant and a rotor inertia that do "
+                  f"not belong to one motor (real ones: {low:g} for large drives to {high:g} for micro-motors).")
+    return values
+
+
 def task4(is_oscillatory, params) -> None:
-    """Task 4: when is the step response oscillatory, and a plausible motor for which it is.
+    """Task 4: when is the step response oscillatory, and a plausible motor for which it visibly is.
 
     Parameters
     ----------
     is_oscillatory : callable
         ``is_oscillatory(R, L, psi, B, J) -> bool``, the condition derived from
-        the characteristic polynomial.
+        the characteristic polynomial (exact, friction included).
     params : dict
         A physically plausible parameter set ``{"R", "L", "psi", "B", "J"}``
-        (SI units) whose step response oscillates.
+        (SI units) whose step response oscillates visibly: damping ratio at
+        most :data:`MAX_DAMPING`.
     """
     with Check("Task 4 (oscillatory motor)") as check:
-        check.require(callable(is_oscillatory),
-                      "is_oscillatory should be a function of (R, L, psi, B, J) that returns True or False.")
-        for values in _sample_motors():
-            try:
-                verdict = bool(is_oscillatory(**values))
-            except TypeError as error:
-                raise CheckFailed(f"is_oscillatory(R=..., L=..., psi=..., B=..., J=...) failed: {error}") from None
-            expected = _oscillatory(values)
-            shown = ", ".join(f"{k} = {v:.3g}" for k, v in values.items())
-            check.require(verdict == expected,
-                          f"is_oscillatory says {verdict} for {shown}, but its poles are "
-                          f"{analysis.format_poles(motor_poles(**values))}. The poles are complex when the "
-                          "discriminant of L J s^2 + (J R + B L) s + B R + psi^2 is negative.")
-        check.require(isinstance(params, dict) and set(params) == set(PLAUSIBLE),
-                      f"params should be a dict with the keys {sorted(PLAUSIBLE)}.")
-        values = {name: as_number(f"params[{name!r}]", value) for name, value in params.items()}
-        for name, (low, high) in PLAUSIBLE.items():
-            unit = {"R": "ohm", "L": "H", "psi": "V s/rad", "B": "N m s/rad", "J": "kg m^2"}[name]
-            check.require(low <= values[name] <= high and (values[name] > 0 or name == "B"),
-                          f"{name} = {values[name]:.3g} {unit} is outside what real DC motors have "
-                          f"({low:g} to {high:g} {unit}).")
-        check.require(values["L"] / values["R"] <= MAX_ELECTRICAL_TIME_CONSTANT,
-                      f"L/R = {values['L'] / values['R']:.3g} s: an armature that slow is not a real motor "
-                      f"(at most {MAX_ELECTRICAL_TIME_CONSTANT:g} s).")
+        count = _require_condition(check, is_oscillatory)
+        values = _require_plausible(check, params)
         poles = motor_poles(**values)
+        zeta = damping_ratio(**values)
         check.require(_oscillatory(values),
                       f"with these parameters the poles {analysis.format_poles(poles)} are real: the response "
-                      "does not oscillate. Make the electrical time constant L/R larger than about a quarter "
-                      "of the mechanical one J R/psi^2 (more L or psi, less J or R).")
-        zeta = float(-poles[0].real / abs(poles[0]))
-        check.require(zeta >= MIN_DAMPING, f"the damping ratio is {zeta:.3f}: a motor that barely damps its "
-                      f"ringing is not plausible (at least {MIN_DAMPING:g}); keep some friction and resistance.")
-        check.passed(f"the condition holds for all {len(_sample_motors())} test motors, and your motor has "
+                      "does not oscillate. Compare the electrical time constant L/R with the mechanical one "
+                      "J R/psi^2.")
+        check.require(zeta <= MAX_DAMPING,
+                      f"the damping ratio is {zeta:.2f}: the poles are complex, but the response barely "
+                      f"overshoots ({100 * np.exp(-np.pi * zeta / np.sqrt(1 - zeta**2)):.2g} %); make it "
+                      f"visibly oscillate, damping ratio at most {MAX_DAMPING:g}.")
+        check.passed(f"the condition holds for all {count} test motors, and your motor has "
                      f"poles {analysis.format_poles(poles)} 1/s (damping ratio {zeta:.2f}).")
+
+
+# -- section 3: parameters from a measured response -------------------------------------------
+
+
+@dataclass(frozen=True)
+class FitExercise:
+    """A first-order plant ``k / (tau s + 1)`` measured with noise (section 3 of lab 02)."""
+
+    k: float = 2.5           # static gain of the hidden plant
+    tau: float = 0.8         # s, its time constant
+    step: float = 2.0        # height of the input step
+    noise: float = 0.05      # standard deviation of the measurement noise
+    t_final: float = 6.0     # s
+    points: int = 301
+    seed: int = 7
+    rtol: float = 0.05       # a fit within 5 % of each parameter passes
+
+
+#: The measurement of the fit exercise.
+FIT = FitExercise()
+
+
+def fit_data() -> tuple[np.ndarray, np.ndarray]:
+    """The measured step response of the exercise: time in s and the noisy output."""
+    t = np.linspace(0.0, FIT.t_final, FIT.points)
+    y = FIT.step * FIT.k * (1.0 - np.exp(-t / FIT.tau))
+    return t, y + FIT.noise * np.random.default_rng(FIT.seed).standard_normal(t.size)
+
+
+def fit_exercise(k, tau) -> None:
+    """Exercise (section 3): the gain and time constant fitted to :func:`fit_data`.
+
+    Parameters
+    ----------
+    k : float
+        Static gain of ``k / (tau s + 1)`` (output per unit of input).
+    tau : float
+        Time constant in s.
+    """
+    with Check("Exercise (k and tau from a noisy step response)") as check:
+        k, tau = as_number("k", k), as_number("tau", tau)
+        check.require(abs(k - FIT.k * FIT.step) > FIT.rtol * FIT.k * FIT.step,
+                      f"k = {k:.3g} is the final value of the output; the gain is output per unit of input, "
+                      f"and the step is {FIT.step:g} high.")
+        check.require(abs(k - FIT.k) <= FIT.rtol * FIT.k,
+                      f"k = {k:.3g} is not the static gain of the measured plant (within {FIT.rtol:.0%}): "
+                      "average the output where it has settled and divide by the step height.")
+        check.require(tau > 0, f"tau = {tau:.3g} s: a time constant is positive.")
+        check.require(abs(tau - FIT.tau) <= FIT.rtol * FIT.tau,
+                      f"tau = {tau:.3g} s does not fit the measurement (within {FIT.rtol:.0%}): find when the "
+                      "response covers 63 % of its way, or fit the whole curve by least squares "
+                      "(scipy.optimize.curve_fit), rather than reading one noisy sample.")
+        check.passed(f"k = {k:.3g} and tau = {tau:.3g} s, each within {FIT.rtol:.0%} of the plant that made "
+                     "the data.")
