@@ -39,6 +39,7 @@ import control
 import matplotlib.pyplot as plt
 import numpy as np
 import scipy.integrate
+import scipy.optimize
 import scipy.signal
 
 import course_lib
@@ -63,18 +64,26 @@ plots.use_course_style()
 #
 # $$G(s) = \frac{Y(s)}{U(s)} = \frac{b_m s^m + b_{m-1}s^{m-1} + \dots + b_1 s + b_0}{s^n + a_{n-1}s^{n-1} + \dots + a_1 s + a_0}.$$
 #
-# All dynamic LTI systems can be described by ODEs of an order $n \in \mathbb{N}^+$. The ODE's coefficients
-# are the transfer function's, highest power first: $\ddot y + 0.8\dot y + y = u$ is $G(s) = 1/(s^2 + 0.8 s + 1)$.
+# The slide says that *all* dynamic LTI systems can be described by ODEs of an order $n \in \mathbb{N}^+$. That
+# holds for **lumped**, finite-dimensional systems — a finite number of states. A pure time delay $e^{-sT}$
+# (section 7), a long transmission line or a flexible beam are LTI too, but need infinitely many states: no
+# ODE of finite order and no rational $G(s)$ describes them exactly, they only approximate them (as the Padé
+# approximation of the delay in lab 02 does). The ODE's coefficients are the transfer function's, highest
+# power first: $\ddot y + 0.8\dot y + y = u$ is $G(s) = 1/(s^2 + 0.8 s + 1)$. The transient phase lasts until
+# the response stays within 2 % of its final value (the settling time, measured below).
 
 # %%
 G_ode = control.tf([1.0], [1.0, 0.8, 1.0])
 t = np.linspace(0.0, 12.0, 601)
 u = np.where(t >= 1.0, 1.0, 0.0)
 y = control.forced_response(G_ode, timepts=t, inputs=u).outputs
+after_step = t >= 1.0
+settling = analysis.step_metrics(t[after_step] - 1.0, y[after_step], final_value=1.0).settling_time
+print(f"the step at t = 1 s: the response settles (2 %) {settling:.1f} s later, at t = {1.0 + settling:.1f} s")
 fig, ax = plt.subplots(figsize=(7.0, 3.0))
 ax.plot(t, u, "--", color="0.4", label="input u (static map: y = u)")
 ax.plot(t, y, label="dynamic: ÿ + 0.8 ẏ + y = u")
-ax.axvspan(1.0, 8.0, color="C1", alpha=0.08, label="transient phase")
+ax.axvspan(1.0, 1.0 + settling, color="C1", alpha=0.08, label="transient phase (until 2 % settling)")
 plots.time_axes(ax, "output y", "", "A static map and a dynamic system")
 ax.legend(loc="lower right")
 plt.show()
@@ -184,8 +193,9 @@ ax.plot(t3, own, "--", label="own dynamics y0 e^(−at)")
 ax.plot(t3, excited, ":", label="excited dynamics ∫ e^(−a(t−τ)) b u dτ")
 ax.plot(t3, own + excited, label="sum = solution")
 ax.plot(t3[::16], ivp.y[0][::16], "o", markersize=4, color="0.3", label="solve_ivp")
+ax.set_ylim(-0.1, 4.4)                                # room for the legend above the curves
 plots.time_axes(ax, "y", "", "Variation of constants: ẏ + 0.5 y = 1 + sin t, y(0) = 2")
-ax.legend(fontsize=8, ncols=2)
+ax.legend(fontsize=8, ncols=2, loc="upper center")
 plt.show()
 
 # %% [markdown]
@@ -560,8 +570,11 @@ plt.show()
 # settles (2 %) after about $4/(\zeta\omega_n)$; the magnitude peaks near $\omega_n$ for $\zeta < 1/\sqrt 2$. The
 # settling rule is a bound from the envelope $e^{-\zeta\omega_n t}/\sqrt{1-\zeta^2}$ (with $\ln 50 \approx 3.9$ in
 # place of 4): the oscillation itself usually enters the 2 % band earlier, when a peak happens to fall inside
-# it. For $\zeta \ge 1$ the slow real pole $-\omega_n(\zeta - \sqrt{\zeta^2 - 1})$ sets the time instead. The
-# formulas against a simulation for $\zeta = 0.3$, $\omega_n = 2$ rad/s:
+# it. For $\zeta \ge 1$ there is no overshoot and no envelope: the slow real pole $-\omega_n(\zeta - \sqrt{\zeta^2 - 1})$
+# dominates, but the rule $4/|p_{slow}|$ is too short near $\zeta = 1$ — the critically damped response
+# $1 - (1 + \omega_n t)e^{-\omega_n t}$ needs $5.8/\omega_n$, not $4/\omega_n$ (computed below). There the exact 2 % time
+# is easy to find from the closed-form response, and the explorer shows it. The formulas against a
+# simulation for $\zeta = 0.3$, $\omega_n = 2$ rad/s:
 
 # %%
 zeta2, wn2 = 0.3, 2.0
@@ -572,6 +585,26 @@ print(f"overshoot {metrics.overshoot:.1f} % (formula {100 * np.exp(-np.pi * zeta
       f"settling time {metrics.settling_time:.2f} s (about 4/(zeta wn) = {4 / (zeta2 * wn2):.2f} s)")
 print(f"poles {analysis.format_poles(G2.poles())}")
 
+
+def settling_without_overshoot(zeta, wn, band=0.02):
+    """Exact 2 % settling time of the step response for zeta >= 1 (it rises monotonically)."""
+    if zeta - 1.0 < 1e-6:                                    # critically damped: 1 - (1 + wn t) e^(-wn t)
+        gap = lambda x: (1.0 + x) * np.exp(-x) - band        # in x = wn t
+    else:
+        root = np.sqrt(zeta**2 - 1.0)
+        p1, p2 = -(zeta - root), -(zeta + root)              # poles / wn; y = 1 - (p2 e^(p1 x) - p1 e^(p2 x))/(p2 - p1)
+        gap = lambda x: (p2 * np.exp(p1 * x) - p1 * np.exp(p2 * x)) / (p2 - p1) - band
+    return scipy.optimize.brentq(gap, 0.0, 50.0 / (zeta - np.sqrt(zeta**2 - 1.0))) / wn
+
+
+for zeta_c in (1.0, 1.5, 3.0):
+    G_c = control.tf([1.0], [1.0, 2 * zeta_c, 1.0])
+    t_c2 = np.linspace(0.0, 60.0, 6001)
+    simulated = analysis.step_metrics(t_c2, control.step_response(G_c, timepts=t_c2).outputs, final_value=1.0)
+    print(f"zeta = {zeta_c:3.1f}, wn = 1: settles after {settling_without_overshoot(zeta_c, 1.0):.2f} s "
+          f"(simulated {simulated.settling_time:.2f} s); the rule 4/|p_slow| gives "
+          f"{4 / (zeta_c - np.sqrt(zeta_c**2 - 1)):.2f} s")
+
 # %% [markdown]
 # Explore: the poles move on a circle of radius $\omega_n$ as $\zeta$ changes, and reach the imaginary axis at
 # $\zeta = 0$ (an undamped oscillation) and the right half plane for $\zeta < 0$ (unstable).
@@ -580,11 +613,11 @@ print(f"poles {analysis.format_poles(G2.poles())}")
 def second_order_readouts(system, values):
     zeta, wn = values["zeta"], values["wn"]
     if zeta <= 0:
-        return {"overshoot formula": "—", "settling rule": "—"}
-    if zeta >= 1:   # no overshoot; the slow real pole -wn (zeta - sqrt(zeta^2 - 1)) sets the time
-        return {"overshoot formula": "0 %", "settling rule": f"{4 / (wn * (zeta - np.sqrt(zeta**2 - 1))):.3g} s"}
+        return {"overshoot formula": "—", "settling (2 %)": "—"}
+    if zeta >= 1:   # no overshoot: the exact time from the closed-form response
+        return {"overshoot formula": "0 %", "settling (2 %)": f"{settling_without_overshoot(zeta, wn):.3g} s (exact)"}
     return {"overshoot formula": f"{100 * np.exp(-np.pi * zeta / np.sqrt(1 - zeta**2)):.3g} %",
-            "settling rule": f"{4 / (zeta * wn):.3g} s"}
+            "settling (2 %)": f"≈ {4 / (zeta * wn):.3g} s (4/ζω_n)"}
 
 
 widgets.system_explorer(
@@ -646,9 +679,10 @@ lab03.task1(y_free, y_step, t)
 # ### Task 2 — Laplace domain
 #
 # Transform the ODE with $y(0) = 0$ and $U(s) = 1/s$, solve for $Y(s)$ and split it into partial fractions
-# $Y(s) = \sum_i \frac{r_i}{s - p_i}$: store the residues in `residues` and the poles in `poles` (by hand with the
-# cover-up rule, or with `scipy.signal.residue(num, den)`, which returns `(residues, poles, direct)`; the
-# check needs only `residues` and `poles`).
+# $Y(s) = \sum_i \frac{r_i}{s - p_i}$ — each term over a *monic* $s - p_i$, so a term written over a factor like
+# $a s + b$ becomes $\frac{r/a}{s + b/a}$: store the residues $r_i$ in `residues` and the poles in `poles` (by
+# hand with the cover-up rule, or with `scipy.signal.residue(num, den)`, which returns
+# `(residues, poles, direct)`; the check needs only `residues` and `poles`).
 
 # %% exercise="03.task2" tags=["exercise"]
 # BEGIN SOLUTION
