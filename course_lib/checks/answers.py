@@ -116,7 +116,26 @@ def as_time_grid(value, until: float, why: str, example: str, name: str = "t") -
 
 
 def as_function(name: str, value, signature: str) -> Callable:
-    """``value`` if it can be called, else :class:`CheckFailed` showing ``signature``."""
+    """``value`` if it can be called.
+
+    Parameters
+    ----------
+    name : str
+        The variable's name in the notebook.
+    value : object
+        The answer.
+    signature : str
+        How it is called, for the message, e.g. ``"y_free(t, y0)"``.
+
+    Returns
+    -------
+    callable
+
+    Raises
+    ------
+    CheckFailed
+        If ``value`` cannot be called.
+    """
     if not callable(value):
         raise CheckFailed(f"{name} should be a function {signature}, got {type(value).__name__}.")
     return value

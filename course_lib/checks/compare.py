@@ -184,8 +184,19 @@ def agreement(difference: float, levels=AGREEMENT_LEVELS) -> str:
 def frequency_grid(system: control.LTI, points: int = 41, decades: float = 2.0) -> np.ndarray:
     """A logarithmic frequency grid in rad/s that spans the poles and zeros of ``system``.
 
-    It reaches ``decades`` decades below the slowest and above the fastest
-    non-zero pole or zero (1 rad/s when there is none).
+    Parameters
+    ----------
+    system : control.LTI
+        The reference system.
+    points : int, optional
+        Number of frequencies.
+    decades : float, optional
+        How far the grid reaches below the slowest and above the fastest
+        non-zero pole or zero (around 1 rad/s when there is none).
+
+    Returns
+    -------
+    numpy.ndarray
     """
     roots = np.concatenate([np.atleast_1d(system.poles()), np.atleast_1d(system.zeros())])
     sizes = np.abs(roots[np.abs(roots) > 1e-9])

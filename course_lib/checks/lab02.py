@@ -21,7 +21,7 @@ import numpy as np
 
 from .. import analysis, models
 from .answers import as_channel, as_function, as_number, as_signal, as_system, as_time_grid
-from .compare import agreement, compare_systems
+from .compare import agreement, compare_signals, compare_systems
 from .verdict import Check, CheckFailed
 
 __all__ = ["MotorTask", "TASK", "motor_poles", "damping_ratio", "reference_step", "task1", "task2", "task3",
@@ -234,13 +234,12 @@ def task3(t, omega_blocks, omega_model) -> None:
         signals = {}
         for name, given in (("omega_blocks", omega_blocks), ("omega_model", omega_model)):
             signals[name] = as_signal(name, given, t.size)
-            error = np.abs(signals[name] - expected)
-            worst = int(np.argmax(error))
+            result = compare_signals(t, signals[name], expected, 5e-3 * abs(final))
             check.require(
-                error[worst] <= 5e-3 * abs(final),
-                f"{name} is not the motor's response to a 1 V step: at t = {t[worst]:.3g} s it is "
-                f"{signals[name][worst]:.4g} rad/s, the model gives {expected[worst]:.4g} rad/s. Simulate the "
-                "u -> omega channel with a unit step (control.step_response or control.forced_response).")
+                result.ok,
+                f"{name} is not the motor's response to a 1 V step: at t = {result.time:.3g} s it is "
+                f"{result.given:.4g} rad/s, the model gives {result.expected:.4g} rad/s. Simulate the u -> omega "
+                "channel with a unit step (control.step_response or control.forced_response).")
         difference = float(np.max(np.abs(signals["omega_blocks"] - signals["omega_model"])))
         check.require(not _is_copy(signals["omega_blocks"], signals["omega_model"]),
                       "omega_blocks and omega_model are the very same numbers: simulate the block model of "
