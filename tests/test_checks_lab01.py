@@ -57,6 +57,20 @@ def test_task1_accepts_the_students_own_euler_solver_with_the_step_the_lab_names
     lab01.task1(1000.0, 1500.0, *euler_car(1000.0, 1500.0, dt=0.01))
 
 
+def test_task1_accepts_solve_ivp_with_a_bounded_step_and_names_the_bound_otherwise():
+    import scipy.integrate
+
+    def car(t, x):
+        error = TASK.V - x[0]
+        road_force = TASK.R if t > TASK.t_R else 0.0
+        return [(GOOD[0] * error + GOOD[1] * x[1] - TASK.b * x[0] - road_force) / TASK.m, error]
+
+    bounded = scipy.integrate.solve_ivp(car, (0.0, TASK.t_final), [0.0, 0.0], t_eval=T, max_step=0.1)
+    lab01.task1(*GOOD, T, bounded.y[0])
+    free = scipy.integrate.solve_ivp(car, (0.0, TASK.t_final), [0.0, 0.0], t_eval=T)
+    expect_failure(lab01.task1, *GOOD, T, free.y[0], words="max_step=0.1")
+
+
 def test_task1_sends_a_coarse_euler_step_to_a_smaller_step():
     expect_failure(lab01.task1, *GOOD, *euler_car(*GOOD, dt=0.1), words="forward Euler needs 0.01 s")
 
@@ -149,3 +163,15 @@ def test_task3_rejects_the_response_with_road_force_and_a_wrong_error():
 def test_task2_and_task3_need_a_positive_gain():
     expect_failure(lab01.task2, 0.0, T, simulate_car(0.0, 0.0), 20.0, 57.5, words="positive gain")
     expect_failure(lab01.task3, 0.0, T, simulate_car(0.0, 0.0, road=False), 20.0, words="positive gain")
+
+
+def test_task1_accepts_superposed_feedback_loops_on_a_coarse_grid_and_road_force_from_30_s_on():
+    import control
+
+    G, C = control.tf([1.0], [TASK.m, TASK.b]), control.tf([GOOD[0], GOOD[1]], [1.0, 0.0])
+    t = np.linspace(0.0, TASK.t_final, 61)
+    reference, road = TASK.inputs(t)
+    road = np.where(t >= TASK.t_R, TASK.R, 0.0)                       # t >= 30 instead of t > 30
+    v = (control.forced_response(control.feedback(C * G, 1), timepts=t, inputs=reference).outputs
+         + control.forced_response(-control.feedback(G, C), timepts=t, inputs=road).outputs)
+    lab01.task1(*GOOD, t, v)

@@ -162,7 +162,8 @@ def _diagnose(t, v, Kp, Ki, with_road_force: bool) -> str:
         if _within(v, expected, 0.02 * max(1.0, float(np.max(np.abs(expected))))):
             return hint + "."
     return ("check when the road force switches on (30 s) and that u = C(V - v); if you integrate the ODE "
-            "yourself, use a smaller step (forward Euler needs 0.01 s) or control.forced_response.")
+            "yourself, use a smaller step (forward Euler needs 0.01 s; scipy's solve_ivp needs max_step=0.1 to "
+            "see the road force switch on) or control.forced_response.")
 
 
 def _same_response(check: Check, t, v, Kp, Ki, with_road_force: bool) -> np.ndarray:
