@@ -617,6 +617,11 @@ lab01.task3(Kp, t, v3, e3)
 #   part drives it to zero for constant references and disturbances.
 # - Requirements come in a fixed order of importance: stability first, then tracking and disturbance
 #   rejection, residual error, speed (bandwidth) and robustness.
+# - A design is judged against a specification — settling, disturbance rejection, recovery and the effort
+#   the actuator can deliver — measured on the model, not by eye.
+# - Simple poles on the imaginary axis keep the free response bounded (marginal stability) but let a bounded
+#   input make it grow; a relay loop such as the thermostat ends in a limit cycle whose size the loop sets,
+#   not the start.
 # - A linear loop is stable exactly when all its closed-loop poles have negative real parts; gains move
 #   the poles. For the car only positive feedback ($K_p < -b$) moves them into the right half plane;
 #   plants with more dynamics (lab 07) turn unstable at gains that are merely too large.
