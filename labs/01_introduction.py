@@ -247,7 +247,7 @@ plt.show()
 # The room is a first-order model (the slides give none; ours is a 2 MJ/K room losing 100 W/K to 0 °C
 # outside, with a 3 kW heater):
 #
-# $$C\,\dot T = P\,s(t) - rac{T - T_{out}}{R_{th}}, \qquad s(t) \in \{0, 1\}\ 	ext{set by the relay}.$$
+# $$C\,\dot T = P\,s(t) - \frac{T - T_{out}}{R_{th}}, \qquad s(t) \in \{0, 1\}\ \text{set by the relay}.$$
 #
 # The loop is nonlinear, and it never settles: it ends in a **limit cycle**, an isolated periodic motion. Its
 # amplitude and period are set by the relay and the room, not by where the motion started — the slides'

@@ -85,8 +85,11 @@ def test_task2_accepts_transfer_function_and_state_space(capsys):
     lab02.task2(T.speed_tf(), T.motor())
     A, B = hand_matrices()
     lab02.task2(T.speed_tf(), control.ss(A, B, [[0.0, 1.0]], [[0.0, 0.0]]))          # unnamed, in order (u, M_L)
+    swapped_inputs = control.ss(A, np.asarray(B)[:, ::-1], [[0.0, 1.0]], [[0.0, 0.0]], inputs=["M_L", "u"],
+                                outputs="omega")
+    lab02.task2(T.speed_tf(), swapped_inputs)                                        # named, in another order
     out = capsys.readouterr().out
-    assert out.count("✅ Task 2") == 2 and "from M_L" in out
+    assert out.count("✅ Task 2") == 3 and "from M_L" in out
 
 
 @pytest.mark.parametrize("G, motor, words", [

@@ -205,8 +205,8 @@ def task2(G, motor) -> None:
                       "motor has the right behaviour but not the states (i, omega) in this order: row 1 is "
                       "L di/dt = -R i - psi omega + u, row 2 is J domega/dt = psi i - B omega - M_L.")
         B = np.asarray(motor.B)
-        if not {"u", "M_L"} <= set(motor.input_labels):
-            B = B[:, :2]
+        if {"u", "M_L"} <= set(motor.input_labels):                 # named: compare in the order (u, M_L)
+            B = B[:, [list(motor.input_labels).index(name) for name in ("u", "M_L")]]
         check.require(np.allclose(B, reference.B, rtol=1e-9, atol=0.0),
                       "motor has the right A but not the input matrix B of the states (i, omega): column 1 "
                       "holds how u enters di/dt and domega/dt, column 2 how M_L does.")
