@@ -144,3 +144,12 @@ def test_the_helpers_are_exported_with_docstrings():
     for name in checks.__all__:
         helper = getattr(checks, name)
         assert (helper.__doc__ or "").strip(), name
+
+
+def test_importing_the_checks_does_not_import_python_control():
+    import subprocess
+    import sys
+
+    code = "import sys, course_lib.checks; print('control' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"          # the grader's probe and the small fixture lab stay fast

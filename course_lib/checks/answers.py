@@ -9,11 +9,14 @@ a check cell prints a hint instead of a traceback.
 from __future__ import annotations
 
 from collections.abc import Callable
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from .verdict import CheckFailed
+
+if TYPE_CHECKING:                       # python-control is imported only where a system is checked,
+    import control                      # so that checks of plain numbers stay quick to import
 
 __all__ = ["as_number", "as_signal", "as_time_grid", "as_function", "as_system", "as_channel"]
 
@@ -141,7 +144,7 @@ def as_function(name: str, value, signature: str) -> Callable:
     return value
 
 
-def as_system(name: str, value, kinds: tuple[type, ...] = (control.LTI,), what: str = "") -> control.LTI:
+def as_system(name: str, value, kinds: tuple[type, ...] | None = None, what: str = "") -> control.LTI:
     """``value`` as a python-control system of one of ``kinds``.
 
     Parameters
@@ -151,7 +154,8 @@ def as_system(name: str, value, kinds: tuple[type, ...] = (control.LTI,), what: 
     value : object
         The answer.
     kinds : tuple of type, optional
-        Accepted classes, e.g. ``(control.TransferFunction,)``.
+        Accepted classes, e.g. ``(control.TransferFunction,)``; by default any
+        ``control.LTI``.
     what : str, optional
         How to build one, for the message, e.g. ``"control.tf"``.
 
@@ -164,6 +168,10 @@ def as_system(name: str, value, kinds: tuple[type, ...] = (control.LTI,), what: 
     CheckFailed
         If ``value`` is not such a system.
     """
+    if kinds is None:
+        import control
+
+        kinds = (control.LTI,)
     if not isinstance(value, kinds):
         wanted = what or "a python-control system (control.tf, control.ss or control.interconnect)"
         raise CheckFailed(f"{name} should be {wanted}, got {type(value).__name__}.")

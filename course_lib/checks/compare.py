@@ -9,12 +9,15 @@ time" verdict.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
-import control
 import numpy as np
 
 from .answers import as_signal
 from .verdict import Check
+
+if TYPE_CHECKING:                       # systems are compared through their methods only: importing
+    import control                      # course_lib.checks stays quick for checks of plain numbers
 
 __all__ = ["close_to", "SignalComparison", "compare_signals", "require_signal", "agreement",
            "frequency_grid", "SystemComparison", "compare_systems"]
