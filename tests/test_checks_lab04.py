@@ -1,5 +1,7 @@
 """Lab 04's checks: every correct route passes, the usual mistakes fail with a hint that names them."""
 
+import warnings
+
 import control
 import numpy as np
 import pytest
@@ -39,7 +41,9 @@ def from_library(m, M, d, D, K):
 
 def from_transfer_function(m, M, d, D, K):
     """Another realization: through the transfer function and back."""
-    system = control.ss(control.ss2tf(models.flexible_joint(m=m, M=M, d=d, D=D, K=K)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")          # scipy's note on the numerator's tiny leading coefficients
+        system = control.ss(control.ss2tf(models.flexible_joint(m=m, M=M, d=d, D=D, K=K)))
     return system.A, system.B, system.C, system.D
 
 
@@ -65,7 +69,7 @@ def test_task1_accepts_every_correct_realization(answer, capsys):
     (joint(b_scale=-1.0), "sign of u"),
     (joint(b_scale=2.0), "u/m"),
     (joint(feedthrough=1.0), "D should be 0"),
-    (lambda m, M, d, D, K: (np.eye(2), [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]]), "four states"),
+    (lambda m, M, d, D, K: (np.eye(2), [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]]), "4 states"),
     (lambda m, M, d, D, K: (joint()(m, M, d, D, K)[0], [[0.0], [1.0], [0.0], [0.0]], [[0.0, 1.0]], [[0.0]]), "C 1 x 4"),
     (lambda m, M, d, D, K: ("A", "B", "C", "D"), "arrays"),
     (lambda m, M, d, D, K: (np.diag([-1.0, -2.0, -3.0, -4.0]), [[1.0]] * 4, [[1.0] * 4], [[0.0]]), "each coefficient"),
@@ -148,7 +152,7 @@ def test_task2_names_the_usual_mistakes(make, words):
 
 @pytest.mark.parametrize("t, words", [
     (np.linspace(0.0, 0.3, 301), "at least 0.8 s"),
-    (np.linspace(0.1, 1.0, 301), "starting at 0"),
+    (np.linspace(0.1, 1.0, 301), "increase from 0"),
     (np.linspace(0.0, 10.0, 50), "steps of at most 0.01 s"),
     (np.linspace(0.0, 100.0, 50), "steps of at most 0.01 s"),     # not "swapped": the grid is the problem
 ])

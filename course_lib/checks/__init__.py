@@ -22,7 +22,7 @@ A lab's module (``lab01``, ``lab02``, ...) holds only its tasks.
 
 from __future__ import annotations
 
-from .answers import as_channel, as_function, as_number, as_signal, as_system, as_time_grid
+from .answers import as_channel, as_function, as_number, as_signal, as_state_space, as_system, as_time_grid
 from .compare import (
     AGREEMENT_LEVELS, SignalComparison, SystemComparison, agreement, close_to, compare_signals,
     compare_systems, frequency_grid, require_signal,
@@ -31,7 +31,7 @@ from .verdict import Check, CheckFailed
 
 __all__ = [
     "Check", "CheckFailed",
-    "as_number", "as_signal", "as_time_grid", "as_function", "as_system", "as_channel",
+    "as_number", "as_signal", "as_time_grid", "as_function", "as_system", "as_channel", "as_state_space",
     "close_to", "SignalComparison", "compare_signals", "require_signal", "agreement", "AGREEMENT_LEVELS",
     "frequency_grid", "SystemComparison", "compare_systems",
 ]

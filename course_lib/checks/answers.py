@@ -18,7 +18,7 @@ from .verdict import CheckFailed
 if TYPE_CHECKING:                       # python-control is imported only where a system is checked,
     import control                      # so that checks of plain numbers stay quick to import
 
-__all__ = ["as_number", "as_signal", "as_time_grid", "as_function", "as_system", "as_channel"]
+__all__ = ["as_number", "as_signal", "as_time_grid", "as_function", "as_system", "as_channel", "as_state_space"]
 
 
 def as_number(name: str, value) -> float:
@@ -205,3 +205,53 @@ def as_channel(name: str, system: control.LTI, input: str, output: str) -> contr
         raise CheckFailed(f"{name} has the inputs {inputs} and the outputs {outputs}: the task asks for an "
                           f"input named {input!r} and an output named {output!r} (inputs=..., outputs=...).")
     return system[outputs.index(output), inputs.index(input)]
+
+
+def as_state_space(A, B, C, D, states: int, what: str = "the model", state_names: str = "states"):
+    """Four state-space matrices of a single-input single-output model, as float arrays.
+
+    ``B`` and ``C`` may be given flat, ``D`` as a number; the shapes are made
+    ``(n, n)``, ``(n, 1)``, ``(1, n)`` and ``(1, 1)``.
+
+    Parameters
+    ----------
+    A, B, C, D : array_like
+        The student's matrices.
+    states : int
+        How many states the task's system has.
+    what : str, optional
+        What the matrices are of, for the messages (``"the controllable canonical form"``).
+    state_names : str, optional
+        What the states are, for the message about their number (``"two angles and two speeds"``).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(A, B, C, D)``.
+
+    Raises
+    ------
+    CheckFailed
+        If a matrix holds complex numbers or no numbers, or the shapes do not fit.
+    """
+    matrices = (A, B, C, D)
+    if any(not isinstance(X, str) and np.iscomplexobj(np.asarray(X)) for X in matrices):
+        raise CheckFailed(f"the matrices of {what} should be real: a modal (diagonal) realization has complex "
+                          "entries; write the equations in physical states instead.")
+    try:
+        A, B, C, D = (np.atleast_2d(np.asarray(X, dtype=float)) for X in matrices)
+    except (TypeError, ValueError):
+        raise CheckFailed(f"the matrices of {what} should be arrays (or nested lists) of numbers.") from None
+    n = states
+    if A.shape != (n, n):
+        raise CheckFailed(f"the system has {n} states ({state_names}), so A of {what} should be {n} x {n}; "
+                          f"got {A.shape}.")
+    B = B.reshape(n, 1) if B.size == n else B
+    C = C.reshape(1, n) if C.size == n else C
+    D = D.reshape(1, 1) if D.size == 1 else D
+    if B.shape != (n, 1) or C.shape != (1, n) or D.shape != (1, 1):
+        raise CheckFailed(f"with one input and one output, B should be {n} x 1, C 1 x {n} and D 1 x 1; "
+                          f"got {B.shape}, {C.shape} and {D.shape}.")
+    if not all(np.all(np.isfinite(X)) for X in (A, B, C, D)):
+        raise CheckFailed(f"the matrices of {what} should hold finite numbers only.")
+    return A, B, C, D

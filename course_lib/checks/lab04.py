@@ -23,7 +23,7 @@ import control
 import numpy as np
 
 from .. import analysis, models, sim
-from . import Check, CheckFailed, as_signal
+from . import Check, CheckFailed, as_function, as_signal, as_state_space, as_time_grid, compare_systems
 
 __all__ = ["FlexibleJointTask", "TASK", "task1", "task2"]
 
@@ -67,31 +67,6 @@ OTHER_JOINT = replace(TASK, m=2.0, M=0.25, d=4.0, D=2.0, K=500.0)
 MIN_DURATION, MAX_STEP = 0.8, 0.01
 
 _OMEGA = np.logspace(-1, 4, 400)     # rad/s: the slow real pole (7.4 rad/s), the resonance (55 rad/s), beyond
-
-
-def _matrices(A, B, C, D):
-    """The four matrices as float arrays of consistent shapes, or CheckFailed saying what is off."""
-    if any(np.iscomplexobj(np.asarray(X)) for X in (A, B, C, D) if not isinstance(X, str)):
-        raise CheckFailed("the matrices should be real: a modal (diagonal) realization has complex entries; "
-                      "write the equations in the physical states instead.")
-    try:
-        A, B, C, D = (np.atleast_2d(np.asarray(X, dtype=float)) for X in (A, B, C, D))
-    except (TypeError, ValueError):
-        raise CheckFailed("A, B, C and D should be arrays (or nested lists) of numbers.") from None
-    n = A.shape[0]
-    if A.shape != (n, n):
-        raise CheckFailed(f"A should be square, got shape {A.shape}.")
-    if n != 4:
-        raise CheckFailed(f"The joint has four states (two angles and two speeds), but A is {n} x {n}.")
-    B = B.reshape(n, 1) if B.size == n else B
-    C = C.reshape(1, n) if C.size == n else C
-    D = D.reshape(1, 1) if D.size == 1 else D
-    if B.shape != (n, 1) or C.shape != (1, n) or D.shape != (1, 1):
-        raise CheckFailed(f"With one input u and one output q: B should be 4 x 1, C 1 x 4 and D 1 x 1; "
-                          f"got {B.shape}, {C.shape} and {D.shape}.")
-    if not all(np.all(np.isfinite(X)) for X in (A, B, C, D)):
-        raise CheckFailed("A, B, C and D should hold finite numbers only.")
-    return A, B, C, D
 
 
 def _two_mass_a(m, M, d, D, K) -> np.ndarray:
@@ -145,11 +120,8 @@ def _diagnose(A, B, C, D, task: FlexibleJointTask) -> str:
 
 def _behaves_like_the_joint(A, B, C, D, task: FlexibleJointTask) -> bool:
     reference = models.flexible_joint(m=task.m, M=task.M, d=task.d, D=task.D, K=task.K)
-    same_poles = np.allclose(np.sort_complex(np.linalg.eigvals(A)), np.sort_complex(reference.poles()),
-                             rtol=1e-6, atol=1e-6)
-    given = analysis.frequency_response(A, B, C, D, _OMEGA)
-    wanted = analysis.frequency_response(reference.A, reference.B, reference.C, reference.D, _OMEGA)
-    return same_poles and np.allclose(given, wanted, rtol=1e-6, atol=1e-12 * np.max(np.abs(wanted)))
+    comparison = compare_systems(control.ss(A, B, C, D), reference, omega=_OMEGA)
+    return comparison.poles_match and comparison.same()
 
 
 def task1(joint_matrices) -> None:
@@ -159,9 +131,7 @@ def task1(joint_matrices) -> None:
     (:data:`OTHER_JOINT`); any state order and realization passes.
     """
     with Check("Task 1 (state-space model of the flexible joint)") as check:
-        check.require(callable(joint_matrices),
-                      "joint_matrices should be a function joint_matrices(m, M, d, D, K) that returns the "
-                      "matrices (A, B, C, D) for those parameters.")
+        joint_matrices = as_function("joint_matrices", joint_matrices, "joint_matrices(m, M, d, D, K)")
         for task, which in ((TASK, "the task's values"), (OTHER_JOINT, "m = 2, M = 0.25, d = 4, D = 2, K = 500")):
             try:
                 result = joint_matrices(**task.parameters())
@@ -173,7 +143,7 @@ def task1(joint_matrices) -> None:
                 A, B, C, D = result
             except (TypeError, ValueError):
                 raise CheckFailed("joint_matrices should return the four matrices (A, B, C, D).") from None
-            A, B, C, D = _matrices(A, B, C, D)
+            A, B, C, D = as_state_space(A, B, C, D, 4, "the joint", "two angles and two speeds")
             check.require(abs(D[0, 0]) < 1e-12, "D should be 0: the torque u moves q only through the two "
                                                 "inertias and the spring (no direct feedthrough).")
             check.require(_behaves_like_the_joint(A, B, C, D, task), f"for {which}: {_diagnose(A, B, C, D, task)}")
@@ -182,12 +152,8 @@ def task1(joint_matrices) -> None:
 
 
 def _time(t) -> np.ndarray:
-    t = as_signal("t", t)
-    if t.size < 2 or t[0] != 0.0 or np.any(np.diff(t) <= 0):
-        raise CheckFailed("t should be an increasing time grid starting at 0 s.")
-    if t[-1] < MIN_DURATION:
-        raise CheckFailed(f"t ends at {t[-1]:.3g} s: run to at least {MIN_DURATION} s so the oscillation has "
-                          "died out and both speeds have (nearly) settled.")
+    t = as_time_grid(t, MIN_DURATION, "the oscillation has died out and both speeds have (nearly) settled",
+                     "np.linspace(0.0, 1.0, 1001)")
     if np.max(np.diff(t)) > MAX_STEP:
         raise CheckFailed(f"t has steps of up to {np.max(np.diff(t)):.3g} s: the oscillation's period is about "
                           f"0.12 s, so use steps of at most {MAX_STEP} s to show it (a few hundred points per second).")

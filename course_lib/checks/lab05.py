@@ -19,7 +19,7 @@ import control
 import numpy as np
 
 from .. import analysis, models
-from . import Check, CheckFailed
+from . import Check, CheckFailed, as_state_space, compare_systems
 
 __all__ = ["MotorTask", "TASK", "task1", "task2", "task3", "task4"]
 
@@ -51,23 +51,8 @@ TASK = MotorTask()
 _OMEGA = np.logspace(0, 6, 300)      # rad/s: the mechanical pole (34 rad/s) and the electrical one (5e3 rad/s)
 
 
-def _system(name: str, A, B, C, D, n: int = 2):
-    try:
-        A, B, C, D = (np.atleast_2d(np.asarray(X, dtype=float)) for X in (A, B, C, D))
-    except (TypeError, ValueError):
-        raise CheckFailed(f"The matrices of the {name} should be arrays (or nested lists) of numbers.") from None
-    if A.shape != (n, n):
-        raise CheckFailed(f"The motor has {n} states (current and speed), so A of the {name} should be "
-                          f"{n} x {n}; got {A.shape}.")
-    B = B.reshape(n, 1) if B.size == n else B
-    C = C.reshape(1, n) if C.size == n else C
-    D = D.reshape(1, 1) if D.size == 1 else D
-    if B.shape != (n, 1) or C.shape != (1, n) or D.shape != (1, 1):
-        raise CheckFailed(f"With the input u and the output ω, B should be {n} x 1, C 1 x {n} and D 1 x 1; "
-                          f"got {B.shape}, {C.shape} and {D.shape}.")
-    if not all(np.all(np.isfinite(X)) for X in (A, B, C, D)):
-        raise CheckFailed(f"The matrices of the {name} should hold finite numbers only.")
-    return A, B, C, D
+def _system(name: str, A, B, C, D):
+    return as_state_space(A, B, C, D, 2, f"the {name}", "current and speed")
 
 
 def _same_motor(check: Check, name: str, A, B, C, D) -> None:
@@ -78,13 +63,14 @@ def _same_motor(check: Check, name: str, A, B, C, D) -> None:
     check.require(np.allclose(poles, expected, rtol=1e-6),
                   f"the eigenvalues of A of the {name} are {analysis.format_poles(poles)}, not the motor's: "
                   "a similarity transformation keeps them (the characteristic polynomial is invariant).")
-    given = analysis.frequency_response(A, B, C, D, _OMEGA)
-    wanted = analysis.frequency_response(motor.A, motor.B, motor.C, motor.D, _OMEGA)
-    if not np.allclose(given, wanted, rtol=1e-6):
-        ratio = given[0] / wanted[0]
+    comparison = compare_systems(control.ss(A, B, C, D), motor, omega=_OMEGA)
+    if not comparison.same():
+        ratio = comparison.dc_gain / comparison.expected_dc_gain
+        given = analysis.frequency_response(A, B, C, D, _OMEGA)
+        wanted = analysis.frequency_response(motor.A, motor.B, motor.C, motor.D, _OMEGA)
         if np.allclose(given, ratio * wanted, rtol=1e-6):
             raise CheckFailed(f"the {name} has the motor's poles and the shape of its response, but the gain "
-                              f"is {ratio.real:.3g} times the motor's: check the input or output vector "
+                              f"is {ratio:.3g} times the motor's: check the input or output vector "
                               "(the numerator coefficients belong in one of them, once).")
         raise CheckFailed(f"the {name} has the motor's poles but another transfer function u → ω: check B and C.")
 
