@@ -96,12 +96,13 @@ print(f"the same transfer function: {same_transfer(example13, example13_new)}: "
 
 # %% [markdown]
 # Example 13 is unstable (an eigenvalue at +2), so we compare the two models on a short run from the same
-# initial state, $\mathbf x_0 = (1, 0)$, i.e. $\mathbf x'_0 = T^{-1} \mathbf x_0$: the outputs coincide,
-# the states do not — they are other coordinates of the same motion.
+# initial state, $\mathbf x_0 = (1, 1)$, i.e. $\mathbf x'_0 = T^{-1} \mathbf x_0 = (0.9, 0.1)$: the outputs
+# coincide, the states do not — they are other coordinates of the same motion ($x'_2 = x_2/10$,
+# $x'_1 = x_1 - x_2/10$).
 
 # %%
 t13 = sim.time_grid(1.5, 301)
-x0 = np.array([1.0, 0.0])
+x0 = np.array([1.0, 1.0])
 states_old = sim.simulate(A13, B13, np.eye(2), np.zeros((2, 1)), t13, np.zeros(t13.size), x0=x0)
 states_new = sim.simulate(A13_new, B13_new, np.eye(2), np.zeros((2, 1)), t13, np.zeros(t13.size),
                           x0=np.linalg.solve(T13, x0))
@@ -110,12 +111,15 @@ ax_y.plot(t13, (C13 @ states_old)[0], label="y from (A, B, C)")
 ax_y.plot(t13, (C13_new @ states_new)[0], "--", label="y from (A', B', C')")
 plots.time_axes(ax_y, "output y", "", "the same output")
 ax_y.legend(loc="upper left")
-ax_x.plot(t13, states_old[1], label="x2")
-ax_x.plot(t13, states_new[1], "--", label="x'2 = x2 / 10")
+for k, color in ((0, "C0"), (1, "C1")):
+    ax_x.plot(t13, states_old[k], color=color, label=f"x{k + 1}")
+    ax_x.plot(t13, states_new[k], "--", color=color, label=f"x'{k + 1}")
 plots.time_axes(ax_x, "state", "", "other states")
 ax_x.legend(loc="upper left")
 plt.show()
-print(f"largest difference of the outputs: {np.max(np.abs(C13 @ states_old - C13_new @ states_new)):.1e}")
+print(f"the outputs agree to rounding (within 1e-12): {np.allclose(C13 @ states_old, C13_new @ states_new, atol=1e-12)}; "
+      f"the states differ by up to {np.max(np.abs(states_old - states_new)):.3g}; x = T x' holds: "
+      f"{np.allclose(states_old, T13 @ states_new)}")
 
 # %% [markdown]
 # ## 2 Controllability and observability
@@ -140,7 +144,9 @@ print(f"largest difference of the outputs: {np.max(np.abs(C13 @ states_old - C13
 # observability:    ẋ1 = −2 x1 + 3 u,    ẋ2 = −x2 + u,        y = x1
 #
 #      u ──3──▶ ẋ1 ─▶[1/s]─▶ x1 ──▶ y           u reaches both states,
-#      u ──1──▶ ẋ2 ─▶[1/s]─▶ x2                  but y sees only x1
+#               ▲    −2 ◀──┘                     but y sees only x1
+#      u ──1──▶ ẋ2 ─▶[1/s]─▶ x2
+#               ▲    −1 ◀──┘
 # ```
 #
 # In the first system $x_2(t) = e^{-t} x_2(0)$ whatever $u$ does; in the second, two initial states that
@@ -192,29 +198,35 @@ for name, (A, B, C) in {"controllability example": (A_c_example, B_c_example, C_
 # %% [markdown]
 # **Exact rank and numerical rank.** A rank is a yes-or-no answer; in floating point, and in a real
 # plant, "almost not controllable" matters as much. Let the input reach $x_2$ of the first example a little,
-# $B = (1, \varepsilon)^T$. The rank is 2 for every $\varepsilon \ne 0$ — but the smallest singular value of
+# $B = (1, \varepsilon)^T$. Then $\det C_r = \varepsilon (1 - \varepsilon)$: the rank is 2 for every
+# $\varepsilon \ne 0, 1$ — but the smallest singular value of
 # $C_r$ is of the size of $\varepsilon$, and moving $x_2$ costs an effort of the size of $1/\varepsilon$. The
 # **controllability Gramian** $W_c = \int_0^\infty e^{At} B B^T e^{A^T t} dt$ (for a stable $A$; it solves
 # the Lyapunov equation $A W_c + W_c A^T + B B^T = 0$, which scipy solves — python-control's `gram` needs
 # the optional slycot package) says the same in energy: the least input energy that steers the state from
-# 0 to $\mathbf x_f$ is $\mathbf x_f^T W_c^{-1} \mathbf x_f$, at worst $1/\lambda_{min}(W_c)$ for a unit state.
+# 0 to $\mathbf x_f$ — with unlimited time to do it — is $\mathbf x_f^T W_c^{-1} \mathbf x_f$, at worst
+# $1/\lambda_{min}(W_c)$ for a unit state.
 
 # %%
 print(f"{'ε':>8s} {'rank Cr':>8s} {'σ_min(Cr)':>11s} {'λ_min(Wc)':>11s} {'energy to reach (0, 1)':>24s}")
-for eps in (0.5, 1e-2, 1e-4, 1e-8, 1e-17):
+energies = {}
+for eps in (0.5, 1e-2, 1e-4, 1e-8, 1e-9, 1e-10):
     B_eps = np.array([[1.0], [eps]])
     report = analysis.rank_report(A_c_example, B_eps, C_c_example)
     gramian = scipy.linalg.solve_continuous_lyapunov(A_c_example, -B_eps @ B_eps.T)
-    energy = float(np.array([0.0, 1.0]) @ np.linalg.solve(gramian, [0.0, 1.0])) if report.controllable else np.inf
+    energy = float(np.array([0.0, 1.0]) @ np.linalg.solve(gramian, [0.0, 1.0]))
+    energies[eps] = energy
     print(f"{eps:8.0e} {report.controllable_rank:8d} {report.controllability_singular_values[-1]:11.1e} "
           f"{np.linalg.eigvalsh(gramian).min():11.1e} {energy:24.3g}")
+print(f"energy at ε = 1e-8 over energy at ε = 0.5: {energies[1e-8] / energies[0.5]:.1e}")
 
 # %% [markdown]
-# At $\varepsilon = 10^{-17}$ the entry is below the rounding of 1 in double precision and the numerical
-# rank drops to 1; at $10^{-8}$ the rank still says "controllable", while the energy to move $x_2$ is
-# about $10^{16}$ times larger than at $\varepsilon = 0.5$ — no actuator delivers that. (Not every
-# $\varepsilon$ works: with $B = (1, 1)^T$ the input vector is an eigenvector of $A$, for $\lambda = -1$, and
-# the pair is not controllable at all.)
+# The numerical rank is a decision with a tolerance: `rank_report` counts singular values above $10^{-9}$ of
+# the largest (of $C_r$ built from $A$ and $B$ scaled to norm 1). Between $\varepsilon = 10^{-8}$ and
+# $10^{-10}$ it switches to "not controllable" — although double precision still resolves $\sigma_{min}$
+# and the energy. At $10^{-8}$ the rank says "controllable", while the energy to move $x_2$ is about
+# $10^{14}$ times larger than at $\varepsilon = 0.5$: no actuator delivers that. (At $\varepsilon = 1$ the pair is
+# not controllable at all: $B = (1, 1)^T$ is an eigenvector of $A$, for $\lambda = -1$.)
 
 # %% [markdown]
 # ## 3 Kalman's canonical decomposition
@@ -224,9 +236,13 @@ for eps in (0.5, 1e-2, 1e-4, 1e-8, 1e-17):
 # ($\bar{\text C}$O), neither ($\bar{\text C}\bar{\text O}$). A change of coordinates sorts them.
 #
 # **With distinct eigenvalues: diagonalization.** The eigenvectors $T = [\mathbf v_1, \dots, \mathbf v_n]$
-# give $A_m = T^{-1} A T = \operatorname{diag}(\lambda_1, \dots, \lambda_n)$, $B_m = T^{-1} B$, $C_m = C T$,
-# and the free response $\mathbf z(t) = \mathbf v_1 e^{\lambda_1 t} z_1(0) + \dots$. Mode $\lambda_i$ is
-# controllable when $b_{m,i} \ne 0$ and observable when $c_{m,i} \ne 0$. For a three-state example:
+# give, with $\mathbf x = T \mathbf z$, $A_m = T^{-1} A T = \operatorname{diag}(\lambda_1, \dots, \lambda_n)$,
+# $B_m = T^{-1} B$, $C_m = C T$: each modal state moves alone, $z_i(t) = e^{\lambda_i t} z_i(0)$, and the free
+# response is $\mathbf x(t) = \mathbf v_1 e^{\lambda_1 t} z_1(0) + \dots + \mathbf v_n e^{\lambda_n t} z_n(0)$.
+# (The slide writes $\mathbf z = T \mathbf x$ next to $T = [\mathbf v_1, \dots, \mathbf v_n]$ and calls the sum
+# $\mathbf z(t)$: with the eigenvectors as columns of $T$ it is $\mathbf x = T\mathbf z$, and the sum is $\mathbf x(t)$.)
+# Mode $\lambda_i$ is controllable when $b_{m,i} \ne 0$ and observable when $c_{m,i} \ne 0$. For a
+# three-state example of ours (the slide's "example of a non-decomposed system" is a figure lost from the text):
 
 # %%
 A3 = np.array([[-1.0, 1.0, 0.0], [0.0, -2.0, 1.0], [0.0, 0.0, -3.0]])
@@ -243,17 +259,20 @@ for k in np.argsort(-eigenvalues.real):
 # from subspaces: the controllable subspace is the column space of $C_r$, the unobservable one the null
 # space of $O_b$; their intersection is the C$\bar{\text O}$ part, and the rest follows
 # (`analysis.kalman_decomposition`, tested on systems assembled from parts of known size). In the new
-# coordinates
+# coordinates — ordered CO, C$\bar{\text O}$, $\bar{\text C}$O, $\bar{\text C}\bar{\text O}$; the slide's subscripts
+# are garbled in the source, with one of them repeated —
 #
 # $$A' = \begin{bmatrix} A_{CO} & 0 & A_{13} & 0 \\ A_{21} & A_{C\bar O} & A_{23} & A_{24} \\ 0 & 0 & A_{\bar C O} & 0 \\ 0 & 0 & A_{43} & A_{\bar C\bar O}\end{bmatrix},
 #   \quad B' = \begin{bmatrix} B_{CO} \\ B_{C\bar O} \\ 0 \\ 0 \end{bmatrix},
 #   \quad C' = \begin{bmatrix} C_{CO} & 0 & C_{\bar C O} & 0 \end{bmatrix}.$$
 #
-# The slide draws the "desired form without couplings", with $A'$ block-diagonal. That form exists only
-# for special systems (like the diagonalizable one above). The zeros shown here are the ones every system
-# has: $u$ reaches no uncontrollable part, $y$ sees no unobservable one, and the uncontrollable parts are
-# driven by nothing of the controllable ones. The couplings $A_{13}, A_{21}, A_{23}, A_{24}, A_{43}$ may be
-# non-zero; they pass signals between parts without changing which parts $u$ reaches or $y$ sees.
+# The slide draws the "desired form without couplings", with $A'$ block-diagonal. The modal $T$ of the cell
+# above gives that form for the diagonalizable example; in general it does not exist. The zeros shown here
+# are the ones every system has: $u$ reaches no uncontrollable part, $y$ sees no unobservable one, the
+# uncontrollable parts are driven by nothing of the controllable ones, and the unobservable parts drive
+# nothing of the observable ones. The couplings $A_{13}, A_{21}, A_{23}, A_{24}, A_{43}$ may be non-zero (the
+# helper's orthonormal bases keep some, as its pattern below shows for the same three-state system); they
+# pass signals between parts without changing which parts $u$ reaches or $y$ sees.
 # **The transfer function is that of the CO part alone** — what cannot be both reached and seen does not
 # appear in $G(s)$:
 
@@ -346,8 +365,7 @@ for name, (A, B, C) in {"controllability example": (A_c_example, B_c_example, C_
 # is controllable for every $z$ — but when the zero lands on a pole ($z = 1$ or $z = 2$) the output can no
 # longer see that mode: the realization loses observability, and the transfer function drops to first
 # order. In the observable form it is the other way round. Move $z$ towards 1 or 2 and watch the ranks,
-# the smallest singular values and the step response (the two states and the output) — and, for the
-# observable form, the initial state of the cancelled mode, which the input can then not undo.
+# the smallest singular values and the step response (the two states and the output).
 
 # %% tags=["nbval-ignore-output"]
 t_cancel = sim.time_grid(6.0, 601)
@@ -377,7 +395,7 @@ def cancellation_frame(z, form):
         {"realization": f"{realization} canonical form",
          "rank Cr": report.controllable_rank, "σ_min(Cr)": report.controllability_singular_values[-1],
          "rank Ob": report.observable_rank, "σ_min(Ob)": report.observability_singular_values[-1],
-         "G(s)": f"(s + {z:.3g}) / ((s + 1)(s + 2))"},
+         "G(s)": f"(s + {z:.3g}) / ((s + 1)(s + 2))" + (f" = 1/(s + {3 - z:.3g})" if banner else "")},
         banner)
 
 
@@ -392,7 +410,8 @@ widgets.Explorer(
     figsize=(8.6, 3.8))
 
 # %% [markdown]
-# At $z = 1$ in the controllable form: rank $O_b$ = 1, $\sigma_{min}(O_b) = 0$, and $y$ is the first-order
+# At $z = 1$ in the controllable form: rank $O_b$ = 1, $\sigma_{min}(O_b) \approx 10^{-16}$ (zero up to rounding),
+# and $y$ is the first-order
 # response $1/(s + 2)$ — the mode $e^{-t}$ is still in the states (see $x_1$, $x_2$) but never reaches the
 # output. Near $z = 1$ the rank is 2 again, but $\sigma_{min}$ says how nearly the mode is hidden.
 
@@ -405,8 +424,8 @@ widgets.Explorer(
 #
 # ### Task 1 — the state-space model
 #
-# Define `A`, `B`, `C`, `D` (numpy arrays) with the input $u$ and the output $\omega$. Any choice of states
-# is right if the matrices match it; write yours in a comment.
+# Define `A`, `B`, `C`, `D` (numpy arrays) with the input $u$ and the output $\omega$, with two states (the
+# current and the speed, or any two combinations of them); write your choice in a comment.
 
 # %% exercise="05.task1" tags=["exercise"]
 # BEGIN SOLUTION
@@ -460,7 +479,9 @@ lab05.task3(A_o, b_o, c_o, d_o)
 # Compute the Kalman decomposition of the motor (`analysis.kalman_decomposition`, or by hand from the
 # ranks of $C_r$ and $O_b$): its matrices `A_k`, `B_k`, `C_k` and the sizes of its four parts `sizes`
 # (CO, C$\bar{\text O}$, $\bar{\text C}$O, $\bar{\text C}\bar{\text O}$). Then compute the `eigenvalues` of
-# the system matrix $A$ and compare them with the modes of the parts.
+# the system matrix $A$ and compare them with the modes of the parts. (The motor turns out to be
+# controllable and observable, so every two-state realization of it is already its Kalman form: the check
+# looks at the parts' sizes and the transfer function.)
 
 # %% exercise="05.task4" tags=["exercise"]
 # BEGIN SOLUTION

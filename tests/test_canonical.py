@@ -105,3 +105,17 @@ def test_kalman_decomposition_of_a_minimal_system_keeps_everything():
     assert parts.sizes == (2, 0, 0, 0)
     report = analysis.rank_report(motor.A, motor.B, motor.C)
     assert report.controllable and report.observable
+
+
+def test_ranks_of_a_system_with_fast_and_slow_poles_are_exact():
+    motor = models.dc_motor(output="position")            # states (i, omega, phi): poles 0, -34, -4968
+    A, B = motor.A, motor.B[:, :1]
+    report = analysis.rank_report(A, B, motor.C)
+    assert report.controllable and report.observable
+    speed = np.array([[0.0, 1.0, 0.0]])                  # measuring the speed, the angle is not seen
+    parts = analysis.kalman_decomposition(A, B, speed)
+    assert parts.sizes == (2, 1, 0, 0)
+    wide = np.diag([-1.0, -10.0, -100.0, -1000.0])
+    report = analysis.rank_report(wide, np.ones((4, 1)), np.ones((1, 4)))
+    assert report.controllable_rank == 4 and report.observable_rank == 4
+    assert analysis.kalman_decomposition(wide, np.ones((4, 1)), np.ones((1, 4))).sizes == (4, 0, 0, 0)

@@ -34,8 +34,8 @@ def test_task1_accepts_any_realization(answer, capsys):
 
 @pytest.mark.parametrize("answer, words", [
     ((MOTOR.A, MOTOR.B, [[1.0, 0.0]], 0.0), "another transfer function"),              # output i
-    ((MOTOR.A, 2 * MOTOR.B, MOTOR.C, 0.0), "2 times"),
-    ((MOTOR.A.T, MOTOR.B, MOTOR.C, 0.0), "times the motor.s"),                      # A transposed
+    ((MOTOR.A, 2 * MOTOR.B, MOTOR.C, 0.0), "not its gain"),
+    ((MOTOR.A.T, MOTOR.B, MOTOR.C, 0.0), "coupling terms of A"),                      # A transposed
     ((np.array([[-R / L, PSI / L], [PSI / J, -B / J]]), MOTOR.B, MOTOR.C, 0.0), "eigenvalues"),   # back-EMF sign
     ((MOTOR.A, MOTOR.B, MOTOR.C, [[1.0]]), "D should be 0"),
     ((np.eye(3), MOTOR.B, MOTOR.C, 0.0), "2 states"),
@@ -73,7 +73,7 @@ def test_forms_are_told_apart():
     with pytest.raises(CheckFailed, match="not in the controllable canonical form"):
         lab05.task2(MOTOR.A, MOTOR.B, MOTOR.C, MOTOR.D)                       # right system, no form
     A_c, b_c, c_c, d_c = by_hand("controllable")
-    with pytest.raises(CheckFailed, match="times the motor's"):
+    with pytest.raises(CheckFailed, match="not its gain"):
         lab05.task2(A_c, b_c, c_c * 2.0, d_c)                                  # numerator twice
     A_wrong = A_c.copy()
     A_wrong[1] = A_wrong[1][::-1]                                                # -a1, -a0 swapped
@@ -91,7 +91,16 @@ def test_task4_checks_the_parts_and_the_eigenvalues(capsys):
         lab05.task4(parts.A, parts.B, parts.C, (1, 1, 0, 0), eigenvalues)
     with pytest.raises(CheckFailed, match="add up"):
         lab05.task4(parts.A, parts.B, parts.C, (2, 0, 0), eigenvalues)
-    with pytest.raises(CheckFailed, match="eigenvalues should be"):
+    with pytest.raises(CheckFailed, match="the two eigenvalues"):
         lab05.task4(parts.A, parts.B, parts.C, parts.sizes, np.roots([1.0, 5002.0]))
+    with pytest.raises(CheckFailed, match="eigenvalues should be those of the motor"):
+        lab05.task4(parts.A, parts.B, parts.C, parts.sizes, np.linalg.eigvals(control.ctrb(MOTOR.A, MOTOR.B)))
     with pytest.raises(CheckFailed, match="whole numbers"):
         lab05.task4(parts.A, parts.B, parts.C, "CO", eigenvalues)
+    with pytest.raises(CheckFailed, match="whole numbers"):
+        lab05.task4(parts.A, parts.B, parts.C, "2000", eigenvalues)
+    with pytest.raises(CheckFailed, match="whole numbers"):
+        lab05.task4(parts.A, parts.B, parts.C, (2.4, 0, 0, 0.3), eigenvalues)
+    lab05.task4(parts.A, parts.B, parts.C, parts.sizes, [-34.22, -4968.0])          # rounded by hand
+    with pytest.raises(CheckFailed, match="section 4"):
+        lab05.task2(*by_hand("observable"))

@@ -75,7 +75,10 @@ class RankReport:
 def rank_report(A, B, C, rtol: float = 1e-9) -> RankReport:
     """Kalman's rank criteria for ``(A, B)`` and ``(A, C)``, with the singular values behind them.
 
-    ``D`` plays no role: controllability and observability are properties of how the
+    The ranks are taken of ``Cr`` and ``Ob`` built from ``A``, ``B`` and ``C`` scaled
+    to norm 1 (the same subspaces; the columns ``A^k B`` of a system with fast and
+    slow poles would otherwise span many decades); the singular values reported are
+    those of the matrices themselves. ``D`` plays no role: controllability and observability are properties of how the
     states are reached from ``u`` and seen in ``y``, not of the direct feedthrough.
 
     Parameters
@@ -99,8 +102,24 @@ def rank_report(A, B, C, rtol: float = 1e-9) -> RankReport:
     """
     A, B, C = _matrices(A, B, C)
     Cr, Ob = control.ctrb(A, B), control.obsv(A, C)
-    return RankReport(A.shape[0], _rank(Cr, rtol), _rank(Ob, rtol),
+    scaled_Cr, scaled_Ob = _scaled_krylov(A, B, C)
+    return RankReport(A.shape[0], _rank(scaled_Cr, rtol), _rank(scaled_Ob, rtol),
                       np.linalg.svd(Cr, compute_uv=False), np.linalg.svd(Ob, compute_uv=False))
+
+
+def _scaled_krylov(A, B, C) -> tuple[np.ndarray, np.ndarray]:
+    """``Cr`` and ``Ob`` of ``A/|A|``, ``B/|B|``, ``C/|C|``: the same subspaces, columns of one size.
+
+    The columns ``A^k B`` grow like ``|lambda_max|^k``; for a motor whose poles are 34 and
+    5000 1/s they span eleven decades, and a relative rank tolerance would call a
+    controllable system uncontrollable. Scaling A does not change the subspaces.
+    """
+    def unit(X):
+        norm = np.linalg.norm(X, 2) if X.size else 0.0
+        return X / norm if norm > 0 else X
+
+    As = unit(A)
+    return control.ctrb(As, unit(B)), control.obsv(As, unit(C))
 
 
 @dataclass(frozen=True)
@@ -294,8 +313,9 @@ def kalman_decomposition(A, B, C, D=0.0, rtol: float = 1e-9) -> KalmanDecomposit
     """
     A, B, C = _matrices(A, B, C)
     n = A.shape[0]
-    controllable = _orth(control.ctrb(A, B), rtol)
-    unobservable = scipy.linalg.null_space(control.obsv(A, C), rcond=rtol) if n else np.zeros((0, 0))
+    scaled_Cr, scaled_Ob = _scaled_krylov(A, B, C)
+    controllable = _orth(scaled_Cr, rtol)
+    unobservable = scipy.linalg.null_space(scaled_Ob, rcond=rtol) if n else np.zeros((0, 0))
     # Intersection: vectors in both spans, from the null space of [Vc, -Vu].
     if controllable.shape[1] and unobservable.shape[1]:
         coefficients = scipy.linalg.null_space(np.hstack([controllable, -unobservable]), rcond=1e-8)

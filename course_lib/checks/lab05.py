@@ -68,10 +68,11 @@ def _same_motor(check: Check, name: str, A, B, C, D) -> None:
         ratio = comparison.dc_gain / comparison.expected_dc_gain
         given = analysis.frequency_response(A, B, C, D, _OMEGA)
         wanted = analysis.frequency_response(motor.A, motor.B, motor.C, motor.D, _OMEGA)
-        if np.allclose(given, ratio * wanted, rtol=1e-6):
-            raise CheckFailed(f"the {name} has the motor's poles and the shape of its response, but the gain "
-                              f"is {ratio:.3g} times the motor's: check the input or output vector "
-                              "(the numerator coefficients belong in one of them, once).")
+        if ratio != 0 and np.allclose(given, ratio * wanted, rtol=1e-6):
+            sign = " and the sign" if ratio < 0 else ""
+            raise CheckFailed(f"the {name} has the motor's poles and the shape of its response, but not its gain"
+                              f"{sign}: check the input and output vectors (the numerator belongs in one of them, "
+                              "once) and the signs and places of the coupling terms of A.")
         raise CheckFailed(f"the {name} has the motor's poles but another transfer function u → ω: check B and C.")
 
 
@@ -118,7 +119,8 @@ def _form(name: str, kind: str, A, B, C, D) -> str:
         check.require(convention is not None,
                       f"the matrices describe the motor but are not in the {name}: A should be a companion "
                       f"matrix ({'ones above the diagonal, the coefficients in the last row' if kind == 'controllable' else 'ones below the diagonal, the coefficients in the last column'}) "
-                      f"and {vector} a unit vector — see section 5 for the transformation.")
+                      f"and {vector} a unit vector — see section {4 if kind == 'controllable' else 5} of the lab "
+                      "for the transformation.")
         where = "the slides' convention" if convention == "slides" else "python-control's convention"
         check.passed(f"{name} in {where}, with the motor's transfer function")
     return convention
@@ -138,11 +140,17 @@ def task4(A_k, B_k, C_k, sizes, eigenvalues) -> None:
     """Task 4: the Kalman canonical form (its matrices and the sizes of its four parts), and eig(A)."""
     with Check("Task 4 (Kalman canonical form and eigenvalues)") as check:
         A_k, B_k, C_k, _ = _system("Kalman form", A_k, B_k, C_k, 0.0)
+        message = ("sizes should be four whole numbers: the states that are controllable and observable, "
+                   "controllable only, observable only, neither.")
+        if isinstance(sizes, str):
+            raise CheckFailed(message)
         try:
-            sizes = tuple(int(round(float(s))) for s in sizes)
+            values = [float(s) for s in sizes]
         except (TypeError, ValueError):
-            raise CheckFailed("sizes should be four whole numbers: the states that are controllable and "
-                              "observable, controllable only, observable only, neither.") from None
+            raise CheckFailed(message) from None
+        if any(v != round(v) for v in values):
+            raise CheckFailed(message)
+        sizes = tuple(int(v) for v in values)
         check.require(len(sizes) == 4 and sum(sizes) == 2,
                       f"sizes should be four numbers that add up to the motor's 2 states; got {sizes}.")
         expected = analysis.kalman_decomposition(TASK.motor().A, TASK.motor().B, TASK.motor().C).sizes
@@ -154,7 +162,8 @@ def task4(A_k, B_k, C_k, sizes, eigenvalues) -> None:
             values = np.sort_complex(np.atleast_1d(np.asarray(eigenvalues, dtype=complex)).ravel())
         except (TypeError, ValueError):
             raise CheckFailed("eigenvalues should be an array of the two eigenvalues of A.") from None
-        check.require(values.size == 2 and np.allclose(values, np.sort_complex(TASK.motor().poles()), rtol=1e-6),
-                      "eigenvalues should be those of the motor's system matrix A (numpy.linalg.eigvals), "
-                      f"two of them; got {values.size} value(s) that differ.")
+        check.require(values.size == 2, f"eigenvalues should hold the two eigenvalues of A; got {values.size}.")
+        check.require(np.allclose(values, np.sort_complex(TASK.motor().poles()), rtol=2e-3),
+                      "eigenvalues should be those of the motor's system matrix A (numpy.linalg.eigvals), to "
+                      "three significant digits at least.")
         check.passed(f"parts {sizes}, eigenvalues {analysis.format_poles(values)} 1/s")
