@@ -294,7 +294,6 @@ omega_type = np.logspace(-2, 2, 300)
 
 
 def type_frame(K, N):
-    N = int(round(N))
     L = type_loop(K, N)
     poles = control.feedback(L, 1).poles()
     stability = analysis.stability(poles)
@@ -315,7 +314,7 @@ def type_frame(K, N):
 widgets.Explorer(
     type_frame,
     {"K": widgets.Param(0.2, 20.0, 2.0, scale="log", label="gain K"),
-     "N": widgets.Param(0.0, 2.0, 1.0, steps=2, label="type N (integrators)")},
+     "N": widgets.Choice({"N = 0": 0, "N = 1": 1, "N = 2": 2}, 1, label="type (integrators)")},
     [[widgets.TimePanel([widgets.Curve("step", color="C0")], "e, step h = 1", key="step", legend="inside"),
       widgets.TimePanel([widgets.Curve("ramp", color="C1")], "e, ramp v = 1", key="ramp", legend="inside"),
       widgets.TimePanel([widgets.Curve("parabola", color="C2")], "e, parabola a = 1", key="parabola",

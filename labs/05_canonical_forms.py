@@ -372,7 +372,7 @@ t_cancel = sim.time_grid(6.0, 601)
 
 
 def cancellation_frame(z, form):
-    realization = "controllable" if form < 0.5 else "observable"
+    realization = form
     numerator, denominator = np.array([1.0, z]), np.poly([-1.0, -2.0])
     a1, a0 = denominator[1], denominator[2]
     A_can = np.array([[0.0, 1.0], [-a0, -a1]])
@@ -402,7 +402,8 @@ def cancellation_frame(z, form):
 widgets.Explorer(
     cancellation_frame,
     {"z": widgets.Param(0.2, 4.0, 1.5, steps=190, label="zero at −z"),
-     "form": widgets.Param(0.0, 1.0, 0.0, steps=1, label="0: controllable, 1: observable form")},
+     "form": widgets.Choice({"controllable form": "controllable", "observable form": "observable"}, "controllable",
+                            label="realization")},
     [[widgets.TimePanel([widgets.Curve("y", "output y"), widgets.Curve("x1", "state x1", "--"),
                          widgets.Curve("x2", "state x2", ":")], "step response", legend="inside")],
      [widgets.PoleZeroPanel(title="poles (×) and the zero (○)")]],

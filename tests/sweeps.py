@@ -26,7 +26,7 @@ def sweep_every_slider(explorer, plotted, after_move=None):
             after = plotted(explorer)
             if moved:
                 assert any(a.shape != b.shape or not np.array_equal(a, b, equal_nan=True)
-                           for a, b in zip(before, after)), f"moving {name} to {value:g} changed no plot"
+                           for a, b in zip(before, after)), f"moving {name} to {value} changed no plot"
             if after_move is not None:
                 after_move(explorer, name)
             before = after

@@ -151,12 +151,12 @@ def _errors_shown(page) -> list[str]:
 
 
 def _explorer_cells(notebook: Path) -> int:
-    """How many cells of the lab build an explorer (call ``widgets.<something>_explorer(``)."""
+    """How many cells of the lab build an explorer (call ``widgets.<something>_explorer(`` or ``widgets.Explorer(``)."""
     import nbformat
 
     nb = nbformat.read(LABS / notebook, as_version=4)
     return sum(1 for cell in nb.cells
-               if cell.cell_type == "code" and re.search(r"\bwidgets\.\w+_explorer\(", cell.source))
+               if cell.cell_type == "code" and re.search(r"\bwidgets\.(\w+_explorer|Explorer)\(", cell.source))
 
 
 # Arm a watch in the page: note the time the next keydown reaches the slider handle, then resolve with

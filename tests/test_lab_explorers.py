@@ -10,6 +10,7 @@ picture the student sees.
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import jupytext
@@ -23,17 +24,19 @@ SOURCES = sorted(p for p in LABS.rglob("[0-9][0-9]_*.py") if ".ipynb_checkpoints
 PROBE = r'''
 import contextlib, io, json, warnings
 import numpy as np
-from course_lib.widgets.testing import find_explorers, slider_positions
+from course_lib.widgets.testing import find_explorers, random_position, slider_positions
 
 def _positions(slider, rng):
-    between = rng.uniform(slider.min, slider.max, 3)
-    return list(slider_positions(slider, 5)) + list(slider.base ** between if hasattr(slider, "base") else between)
+    return list(slider_positions(slider, 5)) + [random_position(slider, rng) for _ in range(3)]
+
+def _same(a, b):
+    return a == b if isinstance(a, str) or isinstance(b, str) else bool(np.isclose(a, b))
 
 def _drive(explorer, rng):
     report = {"title": explorer.title or type(explorer).__name__, "moves": 0, "unchanged": [], "problems": []}
     def move(values):
         before = explorer.image
-        moved = any(not np.isclose(explorer.sliders[n].value, v) for n, v in values.items())
+        moved = any(not _same(explorer.sliders[n].value, v) for n, v in values.items())
         out, err = io.StringIO(), io.StringIO()
         try:
             with warnings.catch_warnings(), contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
@@ -46,14 +49,14 @@ def _drive(explorer, rng):
             report["problems"].append(f"{values}: printed {(out.getvalue() + err.getvalue())[:200]!r}")
         report["moves"] += 1
         if moved and explorer.image == before:
-            report["unchanged"].append({k: float(v) for k, v in values.items()})
+            report["unchanged"].append({k: v if isinstance(v, str) else float(v) for k, v in values.items()})
     for name, slider in explorer.sliders.items():
         start = slider.value
         for value in _positions(slider, rng):
             move({name: value})
         move({name: start})
     for _ in range(5):
-        move({name: float(rng.choice(_positions(slider, rng))) for name, slider in explorer.sliders.items()})
+        move({name: random_position(slider, rng) for name, slider in explorer.sliders.items()})
     return report
 
 _rng = np.random.default_rng(7)
@@ -64,7 +67,7 @@ for _explorer in find_explorers():
 
 def _explorer_cells(notebook) -> int:
     return sum(1 for cell in notebook.cells
-               if cell.cell_type == "code" and "widgets." in cell.source and "_explorer(" in cell.source)
+               if cell.cell_type == "code" and re.search(r"\bwidgets\.(\w+_explorer|Explorer)\(", cell.source))
 
 
 @pytest.mark.parametrize("source", SOURCES, ids=[s.stem for s in SOURCES])

@@ -145,3 +145,24 @@ def test_explorer_axes_stay_put_under_the_course_style():
         explorer.set(Kp=9000.0, Ki=4000.0)
         explorer.set(Kp=-1000.0)
         assert [ax.get_position().bounds for ax in explorer.figure.axes] == before
+
+
+def test_a_choice_is_a_row_of_buttons_whose_values_reach_the_frame_function():
+    seen = []
+
+    def frames(k, form):
+        seen.append(form)
+        return widgets.Frame({"y": ([0.0, 1.0], [0.0, k if form == "up" else -k])})
+
+    explorer = widgets.Explorer(frames, {"k": (0.0, 2.0, 1.0), "form": widgets.Choice({"up": "up", "down": "down"}, "up")},
+                                widgets.CurvesPanel(["y"]))
+    assert type(explorer.sliders["form"]).__name__ == "ToggleButtons"
+    explorer.set(form="down")
+    assert seen[-1] == "down" and explorer.values == {"k": 1.0, "form": "down"}
+    assert explorer.lines["y"].get_ydata()[-1] == -1.0
+    from course_lib.widgets.testing import slider_positions
+    assert slider_positions(explorer.sliders["form"]) == ["up", "down"]
+    with pytest.raises(ValueError, match="one of"):
+        widgets.Choice({"a": 1, "b": 2}, 3)
+    with pytest.raises(ValueError, match="at least two"):
+        widgets.Choice([1], 1)

@@ -27,7 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
 from course_lib import loops, widgets  # noqa: E402
 from course_lib.widgets.explorers import LoopFrames, SystemFrames  # noqa: E402
-from course_lib.widgets.testing import find_explorers, time_moves  # noqa: E402
+from course_lib.widgets.testing import find_explorers, slider_positions, time_moves  # noqa: E402
 
 
 def _png(fig) -> None:
@@ -124,8 +124,8 @@ def jumps(explorer) -> list[float]:
     times = []
     for name, slider in explorer.sliders.items():
         start = slider.value
-        ends = (slider.base ** slider.min, slider.base ** slider.max) if hasattr(slider, "base") \
-            else (slider.min, slider.max)
+        positions = slider_positions(slider, 2)
+        ends = (positions[0], positions[-1])
         for value in (ends[0], ends[1], ends[0], ends[1], start):
             t0 = time.perf_counter()
             explorer.set(**{name: value})

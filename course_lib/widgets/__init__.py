@@ -22,13 +22,13 @@ Panels: :class:`TimePanel`, :class:`BodePanel`, :class:`NyquistPanel`,
 :class:`CurvesPanel`. ``docs/maintainers.md`` shows how to build a new kind.
 """
 
-from .base import Explorer, Frame, Param, Verdict, fmt, verdict_of_stability
+from .base import Choice, Explorer, Frame, Param, Verdict, fmt, verdict_of_stability
 from .explorers import curve_explorer, loop_explorer, system_explorer
 from .panels import (BodePanel, Curve, CurvesPanel, FrequencyData, LocusData, NyquistPanel, Panel, PoleZeroData,
                      PoleZeroPanel, RootLocusPanel, SpecRegion, TimeData, TimePanel)
 
 __all__ = [
-    "Param", "Frame", "Verdict", "fmt", "verdict_of_stability", "Explorer",
+    "Param", "Choice", "Frame", "Verdict", "fmt", "verdict_of_stability", "Explorer",
     "loop_explorer", "system_explorer", "curve_explorer",
     "Curve", "Panel", "TimePanel", "TimeData", "BodePanel", "NyquistPanel", "FrequencyData",
     "PoleZeroPanel", "PoleZeroData", "SpecRegion", "RootLocusPanel", "LocusData", "CurvesPanel",

@@ -28,7 +28,7 @@ from matplotlib.figure import Figure
 from .._validate import finite, one_of
 from .live import LiveFigure
 
-__all__ = ["Param", "Frame", "Verdict", "fmt", "verdict_of_stability", "Explorer"]
+__all__ = ["Param", "Choice", "Frame", "Verdict", "fmt", "verdict_of_stability", "Explorer"]
 
 #: Errors of a frame function that mean "this setting has no answer", shown instead of raised.
 FRAME_ERRORS = (ValueError, ZeroDivisionError, np.linalg.LinAlgError)
@@ -98,6 +98,50 @@ class Param:
         return ipw.FloatSlider(value=self.value, min=self.low, max=self.high,
                                step=(self.high - self.low) / self.steps,
                                readout_format=".4g", **common)
+
+
+@dataclass(frozen=True)
+class Choice:
+    """A parameter that takes one of a few values, chosen with buttons (a system type, a realization).
+
+    Parameters
+    ----------
+    options : dict of str to object, or sequence
+        The values by the label of their button (``{"controllable": "controllable", ...}``,
+        ``{"N = 0": 0, "N = 1": 1}``); a sequence uses each value's text as its label.
+    value : object
+        The initial value, one of the options' values.
+    label : str, optional
+        Text beside the buttons (defaults to the parameter's name).
+    """
+
+    options: tuple
+    value: object
+    label: str | None = None
+
+    def __post_init__(self):
+        options = self.options.items() if isinstance(self.options, Mapping) else \
+            ((str(option), option) for option in self.options)
+        options = tuple((str(text), value) for text, value in options)
+        if len(options) < 2:
+            raise ValueError(f"A choice needs at least two options, got {len(options)}.")
+        if self.value not in [value for _, value in options]:
+            raise ValueError(f"The initial value {self.value!r} must be one of {[v for _, v in options]}.")
+        object.__setattr__(self, "options", options)
+
+    def slider(self, name: str) -> ipw.ToggleButtons:
+        """The buttons of this choice (called a slider like the others, for one way of driving them)."""
+        return ipw.ToggleButtons(options=list(self.options), value=self.value, description=self.label or name,
+                                 style={"description_width": "initial", "button_width": "auto"})
+
+    @staticmethod
+    def coerce(spec) -> "Param | Choice":
+        return spec
+
+
+def control_of(spec) -> "Param | Choice":
+    """A :class:`Param` or :class:`Choice` from a parameter's specification."""
+    return spec if isinstance(spec, Choice) else Param.coerce(spec)
 
 
 def fmt(value, unit: str = "", digits: int = 3) -> str:
@@ -227,8 +271,9 @@ class Explorer:
     frames : callable
         The frame function: called with the parameter values by name, returns
         a :class:`Frame` (or what :meth:`Frame.coerce` accepts).
-    params : dict of str to Param or tuple
-        Slider range of each parameter, by the frame function's argument names.
+    params : dict of str to Param, Choice or tuple
+        The control of each parameter, by the frame function's argument names: a slider range
+        (:class:`Param` or ``(low, high, value[, scale])``) or a :class:`Choice` of a few values.
     panels : Panel, list of Panel, or list of lists of Panel
         What the figure shows: one panel, a column of panels, or columns of
         panels (each a list, top to bottom).
@@ -271,7 +316,7 @@ class Explorer:
         if not params:
             raise ValueError("params must name at least one parameter with its slider range.")
         self.frames = frames
-        self.params = {name: Param.coerce(spec) for name, spec in params.items()}
+        self.params = {name: control_of(spec) for name, spec in params.items()}
         self.title = title
         self.frame: Frame | None = None
         self._readout_columns = int(readout_columns)
@@ -326,8 +371,9 @@ class Explorer:
 
     @property
     def values(self) -> dict:
-        """Current slider values by parameter name."""
-        return {name: float(slider.value) for name, slider in self.sliders.items()}
+        """Current values of the controls by parameter name (floats for sliders)."""
+        return {name: slider.value if isinstance(self.params[name], Choice) else float(slider.value)
+                for name, slider in self.sliders.items()}
 
     def evaluate(self, values: Mapping) -> Frame:
         """The frame for parameter ``values``; an error of the model becomes a banner, not a traceback."""

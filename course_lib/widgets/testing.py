@@ -1,7 +1,8 @@
 """Driving explorers as a student would, for the tests, the benchmark and probes.
 
 - :func:`find_explorers` — every explorer a lab's kernel has built
-- :func:`slider_positions` — a slider's ends and the points between, in its own units
+- :func:`slider_positions` — a slider's ends and the points between, in its own units (a choice: its options)
+- :func:`random_position` — a random value of a slider or a choice
 - :func:`sweep` — move every slider through its positions, one at a time
 - :func:`random_settings` — random values for all sliders at once
 """
@@ -15,7 +16,7 @@ import numpy as np
 
 from .base import Explorer
 
-__all__ = ["find_explorers", "slider_positions", "sweep", "random_settings", "time_moves"]
+__all__ = ["find_explorers", "slider_positions", "random_position", "sweep", "random_settings", "time_moves"]
 
 
 def find_explorers() -> list[Explorer]:
@@ -23,11 +24,26 @@ def find_explorers() -> list[Explorer]:
     return [obj for obj in gc.get_objects() if isinstance(obj, Explorer)]
 
 
-def slider_positions(slider, count: int = 5) -> np.ndarray:
-    """``count`` positions from one end of ``slider`` to the other (log-spaced on a log slider)."""
+def slider_positions(slider, count: int = 5) -> list:
+    """``count`` positions from one end of ``slider`` to the other (log-spaced on a log slider).
+
+    For buttons (a :class:`~course_lib.widgets.Choice`) every option's value, whatever ``count``.
+    """
+    if hasattr(slider, "options") and not hasattr(slider, "min"):
+        return [value for _, value in slider.options]
     if hasattr(slider, "base"):
-        return slider.base ** np.linspace(slider.min, slider.max, count)
-    return np.linspace(slider.min, slider.max, count)
+        return list(slider.base ** np.linspace(slider.min, slider.max, count))
+    return list(np.linspace(slider.min, slider.max, count))
+
+
+def random_position(slider, rng: np.random.Generator):
+    """A random value of ``slider`` (uniform in its own units; one of the options of buttons)."""
+    if hasattr(slider, "options") and not hasattr(slider, "min"):
+        options = [value for _, value in slider.options]
+        return options[int(rng.integers(len(options)))]
+    if hasattr(slider, "base"):
+        return float(slider.base ** rng.uniform(slider.min, slider.max))
+    return float(rng.uniform(slider.min, slider.max))
 
 
 def sweep(explorer: Explorer, count: int = 5, restore: bool = True) -> Iterator[tuple[str, float, bool]]:
@@ -40,9 +56,9 @@ def sweep(explorer: Explorer, count: int = 5, restore: bool = True) -> Iterator[
     for name, slider in explorer.sliders.items():
         start = slider.value
         for value in slider_positions(slider, count):
-            moved = not np.isclose(slider.value, value)
+            moved = slider.value != value if isinstance(value, str) else not np.isclose(slider.value, value)
             explorer.set(**{name: value})
-            yield name, float(value), moved
+            yield name, value, moved
         if restore:
             explorer.set(**{name: start})
 
@@ -51,12 +67,7 @@ def random_settings(explorer: Explorer, count: int, seed: int = 1) -> Iterator[d
     """Yield ``count`` random settings of all sliders (uniform in each slider's own units), applied."""
     rng = np.random.default_rng(seed)
     for _ in range(count):
-        values = {}
-        for name, slider in explorer.sliders.items():
-            if hasattr(slider, "base"):
-                values[name] = float(slider.base ** rng.uniform(slider.min, slider.max))
-            else:
-                values[name] = float(rng.uniform(slider.min, slider.max))
+        values = {name: random_position(slider, rng) for name, slider in explorer.sliders.items()}
         explorer.set(**values)
         yield values
 
@@ -70,7 +81,7 @@ def time_moves(explorer: Explorer, move: Callable[[str, float], None], count: in
         start = slider.value
         for value in slider_positions(slider, count):
             t0 = time.perf_counter()
-            move(name, float(value))
+            move(name, value)
             times.append(time.perf_counter() - t0)
         explorer.set(**{name: start})
     return times
