@@ -65,16 +65,36 @@ def naive_system(frames: SystemFrames, values: dict) -> None:
     _png(fig)
 
 
+def _plain_plot(ax, data) -> None:
+    """Whatever a panel's data is, drawn with plain matplotlib calls (as a first attempt would)."""
+    if isinstance(data, widgets.TimeData):
+        for values in data.signals.values():
+            ax.plot(data.t, values)
+    elif isinstance(data, widgets.FrequencyData):
+        for response in data.responses.values():
+            ax.semilogx(data.omega, 20 * np.log10(np.abs(response)))
+    elif isinstance(data, widgets.PoleZeroData):
+        ax.plot(np.real(data.poles), np.imag(data.poles), "x")
+        ax.plot(np.real(data.zeros), np.imag(data.zeros), "o")
+    elif isinstance(data, widgets.LocusData):
+        ax.plot(data.locus.branches.real, data.locus.branches.imag)
+    else:
+        x, y = data
+        ax.plot(x, y)
+
+
 def naive_curves(explorer, values: dict) -> None:
-    """Curves: the frame function, then a new figure with plain plot calls and a PNG."""
+    """Any other explorer: the frame function, then a new figure with plain plot calls and a PNG."""
     frame = widgets.Frame.coerce(explorer.frames(**values))
     fig = plt.figure(figsize=explorer.figure.get_size_inches())
     for index, panel in enumerate(explorer.panels):
         ax = fig.add_subplot(len(explorer.panels), 1, index + 1)
-        for curve in getattr(panel, "curves", ()):
-            if curve.key in frame.data:
-                x, y = frame.data[curve.key]
-                ax.plot(x, y)
+        if isinstance(panel, widgets.CurvesPanel):
+            for curve in panel.curves:
+                if curve.key in frame.data:
+                    _plain_plot(ax, frame.data[curve.key])
+        elif panel.key in frame.data:
+            _plain_plot(ax, frame.data[panel.key])
     _png(fig)
 
 
@@ -85,7 +105,7 @@ def naive_pattern(explorer):
         return "loop", "step_response + bode_plot", lambda values: naive_loop(frames, values)
     if isinstance(frames, SystemFrames):
         return "system", "step_response + bode_plot + poles", lambda values: naive_system(frames, values)
-    return "curves", "compute + plot", lambda values: naive_curves(explorer, values)
+    return "other", "compute + plot", lambda values: naive_curves(explorer, values)
 
 
 class CanvasRenderer:

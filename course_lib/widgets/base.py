@@ -349,7 +349,7 @@ class Explorer:
                        else min(1.0 + 2.0 * rows, 7.0))
         self.figure = Figure(figsize=figsize, layout="constrained")
         # Room between stacked axes for a ×10^n offset text, so each axes can be redrawn alone.
-        self.figure.get_layout_engine().set(hspace=0.07)
+        self.figure.get_layout_engine().set(h_pad=0.1, hspace=0.02)
         outer = self.figure.add_gridspec(1, len(self._layout))
         moving = []
         for j, column in enumerate(self._layout):

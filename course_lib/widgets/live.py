@@ -116,11 +116,58 @@ class LiveFigure:
         face = np.asarray(self.figure.get_facecolor()) * 255
         for ax in changed:
             x0, y0, x1, y1 = self._cells[ax]
+            kept = [self._kept_legend(ax, renderer, pixels), self._kept_x_axis(ax, pixels)]
+            kept = [item for item in kept if item is not None]
             pixels[height - y1:height - y0, x0:x1] = face.astype(np.uint8)
+            # What does not change with the new limits is pasted back instead of drawn again: a legend
+            # outside the frame, and the x axis' labels when only the y limits moved (text is most of
+            # what redrawing an axes costs).
+            for hide, _, _ in kept:
+                hide(True)
             ax.draw(renderer)
+            for hide, region, block in kept:
+                hide(False)
+                pixels[region] = block
         self._background = self.canvas.copy_from_bbox(self.figure.bbox)
         self._show_moving(visible)
         self.axes_draws += len(changed)
+
+    @staticmethod
+    def _kept_legend(ax, renderer, pixels):
+        """How to hide the legend of ``ax`` and its pixels, when it lies outside the axes frame (else None)."""
+        legend = ax.get_legend()
+        if legend is None or not legend.get_visible():
+            return None
+        box, frame = legend.get_window_extent(renderer), ax.get_window_extent(renderer)
+        if box.overlaps(frame):
+            return None
+        height, width = pixels.shape[:2]
+        x0, x1 = max(int(np.floor(box.x0)) - 1, 0), min(int(np.ceil(box.x1)) + 1, width)
+        y0, y1 = max(int(np.floor(box.y0)) - 1, 0), min(int(np.ceil(box.y1)) + 1, height)
+        region = (slice(height - y1, height - y0), slice(x0, x1))
+        return (lambda hidden: legend.set_visible(not hidden)), region, pixels[region].copy()
+
+    def _kept_x_axis(self, ax, pixels):
+        """How to hide the x labels of ``ax`` and the pixels below its frame, if its x limits did not change."""
+        before = self._background_state.get(ax)
+        if before is None or tuple(ax.get_xlim()) != tuple(before[:2]) or ax.xaxis.get_label_position() != "bottom":
+            return None
+        height = pixels.shape[0]
+        x0, y0, x1, _ = self._cells[ax]
+        frame = ax.get_window_extent()
+        top = int(np.floor(frame.y0)) - 1           # the band under the frame: tick marks, labels, x label
+        if top <= y0:
+            return None
+        region = (slice(height - top, height - y0), slice(x0, x1))
+        label = ax.xaxis.label
+        shown = (label.get_visible(), ax.xaxis._major_tick_kw.get("label1On", True),
+                 ax.xaxis._minor_tick_kw.get("label1On", True))
+
+        def hide(hidden: bool) -> None:
+            label.set_visible(False if hidden else shown[0])
+            ax.xaxis.set_tick_params(which="major", labelbottom=False if hidden else shown[1])
+            ax.xaxis.set_tick_params(which="minor", labelbottom=False if hidden else shown[2])
+        return hide, region, pixels[region].copy()
 
     def settle_layout(self) -> None:
         """Lay the figure out now (one full draw), so that axes sizes are final before the first frame."""
@@ -236,7 +283,9 @@ def _axes_cells(figure: Figure, renderer) -> dict | None:
         frame = ax.get_window_extent(renderer)
         tight = ax.get_tightbbox(renderer)
         frames[ax] = frame
-        drawn[ax] = (min(tight.x0, frame.x0 - 4 * room), tight.y0, tight.x1, max(tight.y1, frame.y1 + room))
+        # Room for what may appear later, but no further than the canvas: nothing is drawn beyond it.
+        drawn[ax] = (max(0.0, min(tight.x0, frame.x0 - 4 * room)), max(0.0, tight.y0),
+                     min(float(width), tight.x1), min(float(height), max(tight.y1, frame.y1 + room)))
     cells = {}
     for ax, frame in frames.items():
         x0, y0, x1, y1 = drawn[ax]

@@ -92,6 +92,13 @@ def fixed_ylabel(ax, inches: float = 0.52) -> None:
     ax.yaxis.set_label_coords(0.0, 0.5, transform=ax.transAxes + offset)
 
 
+def fixed_title(ax) -> None:
+    """Keep the title of ``ax`` where it is: matplotlib otherwise measures every tick label on each draw
+    to lift the title above them, a fifth of what redrawing an axes costs."""
+    if ax.get_title():
+        ax.set_title(ax.get_title(), y=1.0)
+
+
 def steady_axes(*axes) -> None:
     """Tick labels and axis labels that keep their place while the limits change.
 
@@ -102,6 +109,7 @@ def steady_axes(*axes) -> None:
     """
     for ax in axes:
         fixed_ylabel(ax)
+        fixed_title(ax)
         if ax.get_yscale() == "linear":
             ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
             ax.yaxis.set_major_locator(mpl_ticker.MaxNLocator(6))
@@ -419,6 +427,10 @@ class BodePanel(Panel):
         self._legend(ax_mag, "lower left")
         steady_axes(ax_mag)
         fixed_ylabel(ax_phase)
+        # Minor ticks at 2 and 5 of each decade, not at every digit: an axes whose limits change is
+        # redrawn while the slider moves, and forty minor ticks and grid lines make that 3 times slower.
+        ax_mag.xaxis.set_minor_locator(mpl_ticker.LogLocator(subs=(2.0, 5.0)))
+        ax_mag.xaxis.set_minor_formatter(mpl_ticker.NullFormatter())
 
     def _draw(self, data: FrequencyData) -> None:
         ax_mag, ax_phase = self.axes
@@ -856,10 +868,15 @@ class CurvesPanel(Panel):
                 ax.set_xlim(*_log_limits(current, x_all))
             else:
                 finite_x = x_all[np.isfinite(x_all)]
-                if finite_x.size:
-                    # Time axes: the data span (with the margin asked for), fixed while it stays the same.
-                    ax.set_xlim(*steady_limits(current, finite_x, pad=self.xmargin, grow=self.xmargin,
-                                               fill=0.9))
+                if finite_x.size and self.xmargin == 0.0:
+                    # Time axes: the data span, fixed while it stays the same.
+                    ax.set_xlim(*steady_limits(current, finite_x, pad=0.0, grow=0.0, fill=0.9))
+                elif finite_x.size:
+                    # Other axes (a phase portrait): a margin, headroom when the span must change, and a
+                    # fill ratio the new limits meet, so that they stay put while the data move a little.
+                    grow = 3.0 * self.xmargin
+                    ax.set_xlim(*steady_limits(current, finite_x, pad=self.xmargin, grow=grow,
+                                               fill=0.8 / (1.0 + 2.0 * grow)))
         if self.ylim is None:
             ax.set_ylim(*steady_limits(self._limits(ax), y_all, include=self.include))
         self._drawn = True
