@@ -1,13 +1,17 @@
-"""The ``course-lab`` command: release student versions of labs and grade submissions.
+"""The ``course-lab`` command: release student versions of labs, lint them, grade submissions.
 
 ::
 
     course-lab release LAB.ipynb [LAB.ipynb ...] --out DIR
+    course-lab lint LAB.ipynb [LAB.ipynb ...]
     course-lab grade SOURCE.ipynb SUBMISSION [SUBMISSION ...] --out grades.csv [--timeout S] [--jobs N]
+                     [--shard K/N] [--memory MB] [--no-sandbox]
+    course-lab gradebook merge SHARD.csv [SHARD.csv ...] --out grades.csv
 
 Exit codes: 0 done (every submission graded, whatever the scores); 1 some
 submissions could not be graded (see their ``status``); 2 bad arguments, a
-lab that cannot be used, or outputs that would overwrite inputs.
+lab that cannot be used, outputs that would overwrite inputs, or no working
+sandbox; 3 grading stopped because a file that must not change did.
 """
 
 from __future__ import annotations
@@ -19,14 +23,16 @@ from pathlib import Path
 
 from . import __version__
 from .grading import (
-    LabError, ReleaseError, RunOptions, SubmissionGrade, feedback_folder, grade_submissions, load_lab, release_labs,
-    submission_labels, write_feedback, write_gradebook,
+    Fingerprint, IntegrityError, LabError, ReleaseError, RunOptions, Sandbox, SandboxUnavailable,
+    SubmissionGrade, feedback_folder, grade_submissions, lint_lab, load_lab, release_labs, submission_labels,
+    write_feedback, write_gradebook,
 )
-from .grading.gradebook import feedback_names, format_points
+from .grading.gradebook import MergeError, feedback_names, format_points, merge_gradebooks, shard
+from .grading.grade import local_check_modules
 
 __all__ = ["build_parser", "main"]
 
-EXIT_OK, EXIT_UNGRADED, EXIT_USAGE = 0, 1, 2
+EXIT_OK, EXIT_UNGRADED, EXIT_USAGE, EXIT_CHANGED = 0, 1, 2, 3
 
 
 def _positive_int(text: str) -> int:
@@ -49,6 +55,17 @@ def _positive_seconds(text: str) -> float:
     return value
 
 
+def _shard(text: str) -> tuple[int, int]:
+    number, _, count = text.partition("/")
+    try:
+        number, count = int(number), int(count)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected K/N, e.g. 3/8, got {text!r}") from None
+    if not 1 <= number <= count:
+        raise argparse.ArgumentTypeError(f"K must be between 1 and N in K/N, got {text}")
+    return number, count
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``course-lab`` and its subcommands."""
     parser = argparse.ArgumentParser(prog="course-lab", description="Release and grade the course's lab notebooks.")
@@ -64,10 +81,17 @@ def build_parser() -> argparse.ArgumentParser:
     release.add_argument("--out", required=True, metavar="DIR", help="folder for the student versions "
                          "(not the folder of a lab)")
 
+    lint = commands.add_parser(
+        "lint", help="check that the grader can evaluate every check cell of labs outside the student's process",
+        description="List every check cell that is not one call of a check on the answers "
+                    "(e.g. lab01.task1(Kp, Ki, t, v1)); release refuses such a lab.")
+    lint.add_argument("labs", nargs="+", metavar="LAB.ipynb", help="instructor notebooks")
+
     grade = commands.add_parser(
         "grade", help="grade submitted notebooks against the instructor's checks",
-        description="Run each submission (a copy, in a fresh folder) with the instructor's check cells in place "
-                    "of the student's, and write a CSV gradebook and one feedback file per submission.")
+        description="Run each submission (a copy, in a sandbox) with the grader's export cells in place of the "
+                    "student's check cells, run the instructor's checks on the exported answers in a trusted "
+                    "process, and write a CSV gradebook and one feedback file per submission.")
     grade.add_argument("source", metavar="SOURCE.ipynb", help="the instructor's notebook of the lab")
     grade.add_argument("submissions", nargs="+", metavar="SUBMISSION", help="submitted notebooks")
     grade.add_argument("--out", required=True, metavar="CSV", help="gradebook to write; feedback goes into "
@@ -77,12 +101,54 @@ def build_parser() -> argparse.ArgumentParser:
                             "number of cells times this")
     grade.add_argument("--jobs", type=_positive_int, default=1, metavar="N",
                        help="grade N submissions at once (default: %(default)s)")
+    grade.add_argument("--shard", type=_shard, default=None, metavar="K/N",
+                       help="grade only the K-th of N disjoint slices of the submissions sorted by name "
+                            "(for array jobs; join the gradebooks with 'course-lab gradebook merge')")
+    grade.add_argument("--memory", type=_positive_int, default=4096, metavar="MB",
+                       help="memory (address space) per process of a submission's run (default: %(default)s)")
+    grade.add_argument("--no-sandbox", action="store_true",
+                       help="run the submissions without the sandbox, with your rights (the checks still run "
+                            "outside the students' processes; status 'ok (not sandboxed)')")
+
+    gradebook = commands.add_parser("gradebook", help="work with gradebooks (merge shards)")
+    actions = gradebook.add_subparsers(dest="action", required=True, metavar="ACTION")
+    merge = actions.add_parser("merge", help="join the gradebooks and feedback of shards",
+                               description="Join the CSVs of 'course-lab grade --shard' runs (rows in the order "
+                                           "given) and copy their feedback files next to the merged CSV.")
+    merge.add_argument("parts", nargs="+", metavar="SHARD.csv", help="the shards' gradebooks")
+    merge.add_argument("--out", required=True, metavar="CSV", help="merged gradebook to write")
     return parser
 
 
 def _refuse(command: str, message: str) -> int:
     print(f"course-lab {command}: error: {message}", file=sys.stderr)
     return EXIT_USAGE
+
+
+def _lint(args: argparse.Namespace) -> int:
+    problems = []
+    for path in args.labs:
+        try:
+            problems += lint_lab(load_lab(Path(path)))
+        except LabError as error:
+            problems.append(str(error))
+    for problem in problems:
+        print(f"course-lab lint: {problem}", file=sys.stderr)
+    if problems:
+        return EXIT_USAGE
+    print(f"course-lab lint: every check cell of {len(args.labs)} lab(s) can be graded outside the students' "
+          "processes", file=sys.stderr)
+    return EXIT_OK
+
+
+def _merge(args: argparse.Namespace) -> int:
+    try:
+        count = merge_gradebooks([Path(part) for part in args.parts], Path(args.out))
+    except MergeError as error:
+        return _refuse("gradebook merge", str(error))
+    print(f"course-lab gradebook merge: {count} submissions from {len(args.parts)} gradebooks in {args.out}, "
+          f"feedback in {feedback_folder(Path(args.out))}", file=sys.stderr)
+    return EXIT_OK
 
 
 def _release(args: argparse.Namespace) -> int:
@@ -123,13 +189,34 @@ def _grade(args: argparse.Namespace) -> int:
         lab = load_lab(Path(args.source))
     except LabError as error:
         return _refuse("grade", str(error))
+    problems = lint_lab(lab)
+    if problems:
+        return _refuse("grade", "; ".join(problems))
     out = Path(args.out)
     submissions = [Path(path) for path in args.submissions]
     clash = _output_clash(out, lab.path, submissions)
     if clash is not None:
         return _refuse("grade", clash)
-    out.parent.mkdir(parents=True, exist_ok=True)
     labels = submission_labels(args.submissions)
+    if args.shard is not None:  # labels and names come from all submissions, so shards agree on them
+        chosen = shard(args.submissions, *args.shard)
+        submissions, labels = [submissions[index] for index in chosen], [labels[index] for index in chosen]
+    options = RunOptions(cell_timeout=args.timeout, memory_mb=args.memory)
+    sandbox = None
+    if not args.no_sandbox:
+        try:
+            sandbox = Sandbox.checked(memory_mb=args.memory)
+        except SandboxUnavailable as error:
+            return _refuse("grade", f"no sandbox for the submissions: {error}")
+    else:
+        print("course-lab grade: warning: --no-sandbox: the submissions' code runs with your rights; the checks "
+              "still run outside it", file=sys.stderr)
+    from .grading.checkcells import check_calls
+    watched = Fingerprint(folders=[Path(__file__).resolve().parent],
+                          always_hashed=[lab.path, *(lab.path.parent / f"{name}.py"
+                                                     for name in local_check_modules(lab, check_calls(lab)))],
+                          files=[path for path in map(Path, args.submissions) if path.is_file()])
+    out.parent.mkdir(parents=True, exist_ok=True)
     finished = 0
 
     def show_progress(index: int, grade: SubmissionGrade) -> None:
@@ -138,8 +225,12 @@ def _grade(args: argparse.Namespace) -> int:
         print(_progress_line(finished, len(submissions), labels[index], grade, lab.max_points),
               file=sys.stderr, flush=True)
 
-    options = RunOptions(cell_timeout=args.timeout)
-    grades = grade_submissions(lab, submissions, options, jobs=args.jobs, on_done=show_progress)
+    try:
+        grades = grade_submissions(lab, submissions, options, jobs=args.jobs, on_done=show_progress,
+                                   sandbox=sandbox, fingerprint=watched)
+    except IntegrityError as error:
+        print(f"course-lab grade: error: {error}", file=sys.stderr)
+        return EXIT_CHANGED
     write_gradebook(out, lab, labels, grades)
     write_feedback(feedback_folder(out), lab, labels, grades)
     ungraded = [label for label, grade in zip(labels, grades) if not grade.graded]
@@ -154,7 +245,8 @@ def _grade(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``course-lab`` with ``argv`` (default: the command line); return the exit code."""
     args = build_parser().parse_args(argv)
-    return _release(args) if args.command == "release" else _grade(args)
+    commands = {"release": _release, "lint": _lint, "grade": _grade, "gradebook": _merge}
+    return commands[args.command](args)
 
 
 if __name__ == "__main__":

@@ -293,7 +293,7 @@ def test_copies_of_a_check_run_as_student_code_and_earn_nothing():
 
 def test_a_deleted_check_without_exercise_goes_back_after_the_cell_before_it(tmp_path):
     source = lab_notebook()
-    source.cells.insert(2, nbformat.v4.new_code_cell("assert samples.size == 8", metadata={
+    source.cells.insert(2, nbformat.v4.new_code_cell("lab99.size(samples)", metadata={
         "tags": ["check"], "grade": {"id": "99.size", "points": 1}}))
     nbformat.write(source, tmp_path / "lab.ipynb")
     lab = load_lab(tmp_path / "lab.ipynb")

@@ -7,23 +7,50 @@ The command line (``course-lab release`` and ``course-lab grade``, see
   and what cells declare in their metadata (exercise and grade ids)
 - :mod:`.solutions` — solution regions and their ``NotImplementedError`` placeholders
 - :mod:`.release` — the student version of a lab
+- :mod:`.checkcells` — the form of a check cell (one call of a check on the answers)
+  and ``course-lab lint``
 - :mod:`.prepare` — matching a submission's cells to the lab's and putting the
-  instructor's checks in, giving the notebook that is run
-- :mod:`.run` — running that notebook with nbval in a fresh folder, within time limits
-- :mod:`.recorder` — the pytest plugin that records each cell's outcome during the run
+  grader's export cells where the checks go, giving the notebook that is run
+- :mod:`.sandbox` — bubblewrap around each run, proven by a trial at start
+- :mod:`.run` and :mod:`.inside` — running that notebook with nbval in the sandbox,
+  within time and memory limits
+- :mod:`.recorder` — the pytest plugin that records each cell's outcome and the answers
+- :mod:`.export` and :mod:`.answers` — the answers as plain data (JSON and ``.npz``)
+- :mod:`.evaluate` — the trusted process that runs the instructor's checks on them
+- :mod:`.integrity` — hashes proving that the library, the lab and the submissions are unchanged
 - :mod:`.processes` — ending every process a run started
 - :mod:`.grade` — points and status of each submission, several at a time
-- :mod:`.gradebook` — the CSV gradebook and the feedback files
+- :mod:`.gradebook` — the CSV gradebook and the feedback files, shards and their merge
 """
 
-from .grade import CheckResult, SubmissionGrade, grade_submission, grade_submissions
-from .gradebook import feedback_folder, submission_labels, write_feedback, write_gradebook
-from .notebooks import Lab, LabError, load_lab
-from .release import ReleaseError, release_labs
-from .run import RunOptions
+from importlib import import_module
 
-__all__ = [
-    "CheckResult", "Lab", "LabError", "ReleaseError", "RunOptions", "SubmissionGrade",
-    "feedback_folder", "grade_submission", "grade_submissions", "load_lab", "release_labs",
-    "submission_labels", "write_feedback", "write_gradebook",
-]
+#: Public name -> the module that defines it. Loaded on first use, so that the
+#: small modules the grader imports inside a submission's kernel (:mod:`.export`,
+#: :mod:`.answers`) do not pull in nbformat, pytest and the rest.
+_WHERE = {
+    "CheckCellError": "checkcells", "lint_lab": "checkcells",
+    "OK": "grade", "OK_NOT_SANDBOXED": "grade", "CheckResult": "grade", "SubmissionGrade": "grade",
+    "grade_submission": "grade", "grade_submissions": "grade",
+    "feedback_folder": "gradebook", "submission_labels": "gradebook", "write_feedback": "gradebook",
+    "write_gradebook": "gradebook", "merge_gradebooks": "gradebook",
+    "Fingerprint": "integrity", "IntegrityError": "integrity",
+    "Lab": "notebooks", "LabError": "notebooks", "load_lab": "notebooks",
+    "ReleaseError": "release", "release_labs": "release",
+    "RunOptions": "run",
+    "Sandbox": "sandbox", "SandboxUnavailable": "sandbox",
+}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(import_module(f".{_WHERE[name]}", __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_WHERE))

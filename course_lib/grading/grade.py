@@ -4,6 +4,9 @@ Status values of a graded submission (the gradebook's ``status`` column):
 
 ``ok``
     Graded: every check ran (or scored zero for a stated reason).
+``ok (not sandboxed)``
+    The same, graded with ``--no-sandbox``: the checks still ran outside the
+    student's process, but the student's code ran with the grader's rights.
 ``not found``, ``not a notebook``, ``invalid JSON``
     The file could not be read as a notebook.
 ``wrong lab``
@@ -34,13 +37,19 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .checkcells import CheckCall, check_calls
+from .evaluate import TrustedChecks
+from .integrity import Fingerprint, IntegrityError
 from .notebooks import Lab, UnreadableSubmission, read_submission
 from .prepare import PreparedSubmission, check_same_lab, prepare_submission
 from .run import RunOptions, RunRecord, run_prepared
+from .sandbox import Sandbox
 
-__all__ = ["CheckResult", "OK", "SubmissionGrade", "grade_submission", "grade_submissions"]
+__all__ = ["CheckResult", "OK", "OK_NOT_SANDBOXED", "SubmissionGrade", "grade_submission", "grade_submissions",
+           "local_check_modules"]
 
 OK = "ok"
+OK_NOT_SANDBOXED = "ok (not sandboxed)"
 _VERDICT_MARKS = ("✅", "❌", "⏳")
 #: Statuses after which the cells' outcomes say nothing about the student's work.
 _NOTHING_TO_SCORE = ("environment broken", "grader error")
@@ -104,8 +113,8 @@ class SubmissionGrade:
 
     @property
     def graded(self) -> bool:
-        """Whether the status is ``ok``."""
-        return self.status == OK
+        """Whether the status is ``ok`` (or ``ok (not sandboxed)``)."""
+        return self.status in (OK, OK_NOT_SANDBOXED)
 
     @property
     def total(self) -> float | None:
@@ -128,33 +137,45 @@ def _unanswered(prepared: PreparedSubmission, record: RunRecord) -> set[str]:
     return unanswered
 
 
-def _check_results(lab: Lab, prepared: PreparedSubmission, record: RunRecord, cell_timeout: float) -> list[CheckResult]:
-    results = []
+def _check_results(lab: Lab, prepared: PreparedSubmission, record: RunRecord, results: dict[str, dict],
+                   cell_timeout: float) -> list[CheckResult]:
+    checks = []
     unanswered = _unanswered(prepared, record)
     for item in lab.items:
         missing = prepared.missing_exercises.get(item.grade_id)
         index = prepared.check_index(item.grade_id)
         outcome = record.cells.get(index) if index is not None else None
+        result = results.get(item.grade_id, {})
+        verdict = _verdict_line(str(result.get("stdout", "")))
         if missing is not None:
-            results.append(CheckResult(item.grade_id, 0.0, item.points, problem=missing))
-        elif outcome is None:
-            results.append(CheckResult(item.grade_id, 0.0, item.points, problem="the check did not run "
-                                       "(the notebook stopped before it)."))
-        elif outcome.passed:
-            results.append(CheckResult(item.grade_id, item.points, item.points, _verdict_line(outcome.stdout)))
+            checks.append(CheckResult(item.grade_id, 0.0, item.points, problem=missing))
+            continue
+        if outcome is None:
+            checks.append(CheckResult(item.grade_id, 0.0, item.points, problem="the check did not run "
+                                      "(the notebook stopped before it)."))
+            continue
+        if result.get("outcome") == "passed":
+            checks.append(CheckResult(item.grade_id, item.points, item.points, verdict))
+            continue
+        ename, evalue = str(result.get("ename", "")), str(result.get("evalue", ""))
+        if item.grade_id in unanswered:
+            problem = "not answered yet: the exercise cell still raises NotImplementedError."
+        elif outcome.outcome == "kernel stopped":
+            problem = "the check could not run to its end: the kernel had stopped."
+        elif item.grade_id not in record.answers:
+            why = f" ({outcome.ename}: {outcome.evalue})" if outcome.ename else ""
+            problem = ("the grader could not collect the answers of this check from your notebook"
+                       f"{why}; did your code change Python or the course library?")
+        elif result.get("outcome") == "timeout":
+            problem = f"the check did not finish within {cell_timeout:g} s."
+        elif result.get("outcome") == "unanswerable":
+            problem = evalue + ("." if not evalue.endswith(".") else "")
+        elif ename in _HINT_ERRORS:
+            problem = evalue  # the check's hint
         else:
-            if item.grade_id in unanswered:
-                problem = "not answered yet: the exercise cell still raises NotImplementedError."
-            elif outcome.outcome == "timeout":
-                problem = f"the check did not finish within {cell_timeout:g} s."
-            elif outcome.outcome == "error" and outcome.ename in _HINT_ERRORS:
-                problem = outcome.evalue  # the check's hint
-            elif outcome.outcome == "error":
-                problem = f"{outcome.ename}: {outcome.evalue}"
-            else:
-                problem = "the check could not run to its end: the kernel had stopped."
-            results.append(CheckResult(item.grade_id, 0.0, item.points, _verdict_line(outcome.stdout), problem))
-    return results
+            problem = f"{ename}: {evalue}"
+        checks.append(CheckResult(item.grade_id, 0.0, item.points, verdict, problem))
+    return checks
 
 
 def _cell_problems(prepared: PreparedSubmission, record: RunRecord, cell_timeout: float) -> list[str]:
@@ -172,7 +193,8 @@ def _cell_problems(prepared: PreparedSubmission, record: RunRecord, cell_timeout
     return problems
 
 
-def _run_status(prepared: PreparedSubmission, record: RunRecord, options: RunOptions) -> tuple[str, str]:
+def _run_status(prepared: PreparedSubmission, record: RunRecord, options: RunOptions,
+                sandboxed: bool = True) -> tuple[str, str]:
     if record.setup_error is not None:
         return "environment broken", f"the kernel did not start: {record.setup_error}"
     probe = record.cells.get(0)
@@ -199,14 +221,22 @@ def _run_status(prepared: PreparedSubmission, record: RunRecord, options: RunOpt
             return "kernel died", f"{where} {why}; the checks after it score zero"
     if not record.finished or probe is None:
         return "grader error", "the grader's notebook run ended unexpectedly: " + record.log_tail[-500:].strip()
-    return OK, ""
+    return (OK, "") if sandboxed else (OK_NOT_SANDBOXED, "")
 
 
-def grade_submission(lab: Lab, path: Path, options: RunOptions) -> SubmissionGrade:
+def local_check_modules(lab: Lab, calls: dict[str, CheckCall]) -> tuple[str, ...]:
+    """Check modules kept next to the lab (``lab99_checks.py``), by module name."""
+    names = {call.module.split(".")[0] for call in calls.values()}
+    return tuple(sorted(name for name in names if (lab.path.parent / f"{name}.py").is_file()))
+
+
+def grade_submission(lab: Lab, path: Path, options: RunOptions, sandbox: Sandbox | None = None,
+                     calls: dict[str, CheckCall] | None = None,
+                     fingerprint: Fingerprint | None = None) -> SubmissionGrade:
     """Grade one submitted file against ``lab``.
 
     Never raises for anything about the file: what goes wrong is its status.
-    The file is only read; all work happens on a copy in a temporary folder.
+    The file is only read; all work happens on a copy, in the sandbox.
 
     Parameters
     ----------
@@ -215,36 +245,61 @@ def grade_submission(lab: Lab, path: Path, options: RunOptions) -> SubmissionGra
     path : Path
         The submitted file.
     options : RunOptions
-        Time limits.
+        Time and memory limits.
+    sandbox : Sandbox or None
+        The sandbox the submission runs in (:meth:`Sandbox.checked`); ``None``: without
+        one (status ``ok (not sandboxed)``).
+    calls : dict, optional
+        The lab's parsed check cells, when already known.
+    fingerprint : Fingerprint, optional
+        Files that must not change; verified after the run, before the checks.
 
     Returns
     -------
     SubmissionGrade
+
+    Raises
+    ------
+    IntegrityError
+        When a file of ``fingerprint`` changed: the run must stop.
     """
     start = time.monotonic()
     try:
-        grade = _grade(lab, path, options)
+        grade = _grade(lab, path, options, sandbox, check_calls(lab) if calls is None else calls, fingerprint)
     except UnreadableSubmission as refusal:
         grade = SubmissionGrade(path, refusal.status, refusal.detail)
+    except IntegrityError:
+        raise
     except Exception as error:  # keep grading the others; the instructor sees this one's reason
         grade = SubmissionGrade(path, "grader error", f"{type(error).__name__}: {error}")
     grade.seconds = time.monotonic() - start
     return grade
 
 
-def _grade(lab: Lab, path: Path, options: RunOptions) -> SubmissionGrade:
+def _grade(lab: Lab, path: Path, options: RunOptions, sandbox: Sandbox | None, calls: dict[str, CheckCall],
+           fingerprint: Fingerprint | None) -> SubmissionGrade:
     submission = read_submission(path)
     check_same_lab(lab, submission)
-    prepared = prepare_submission(lab, submission)
-    record = run_prepared(prepared, lab, options)
-    status, detail = _run_status(prepared, record, options)
-    checks = None if status in _NOTHING_TO_SCORE else _check_results(lab, prepared, record, options.cell_timeout)
+    prepared = prepare_submission(lab, submission, calls)
+    trusted = TrustedChecks(lab.path.parent, calls, options.cell_timeout)
+    try:
+        record = run_prepared(prepared, lab, options, sandbox, local_check_modules(lab, calls))
+        if fingerprint is not None:
+            fingerprint.verify(str(path))
+        status, detail = _run_status(prepared, record, options, sandbox is not None)
+        checks = None
+        if status not in _NOTHING_TO_SCORE:
+            results = trusted.results(record.answers)
+            checks = _check_results(lab, prepared, record, results, options.cell_timeout)
+    finally:
+        trusted.close()
     return SubmissionGrade(path, status, detail, checks, _cell_problems(prepared, record, options.cell_timeout),
                            list(prepared.notes))
 
 
 def grade_submissions(lab: Lab, paths: Sequence[Path], options: RunOptions, jobs: int = 1,
-                      on_done: Callable[[int, SubmissionGrade], None] | None = None) -> list[SubmissionGrade]:
+                      on_done: Callable[[int, SubmissionGrade], None] | None = None,
+                      sandbox: Sandbox | None = None, fingerprint: Fingerprint | None = None) -> list[SubmissionGrade]:
     """Grade many submissions, ``jobs`` at a time.
 
     Parameters
@@ -254,24 +309,41 @@ def grade_submissions(lab: Lab, paths: Sequence[Path], options: RunOptions, jobs
     paths : sequence of Path
         The submitted files.
     options : RunOptions
-        Time limits.
+        Time and memory limits.
     jobs : int
-        How many submissions run at once (each in its own pytest and kernel processes).
+        How many submissions run at once (each in its own sandbox).
     on_done : callable, optional
         Called as ``on_done(index, grade)`` as each submission is finished
         (in the order they finish), e.g. to show progress.
+    sandbox : Sandbox or None
+        See :func:`grade_submission`.
+    fingerprint : Fingerprint, optional
+        Files that must not change: verified after every submission, and hashed
+        in full at the end.
 
     Returns
     -------
     list of SubmissionGrade
         In the order of ``paths``.
+
+    Raises
+    ------
+    IntegrityError
+        When a watched file changed; no further submission is started.
     """
+    calls = check_calls(lab)
     grades: list[SubmissionGrade | None] = [None] * len(paths)
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = {pool.submit(grade_submission, lab, path, options): index for index, path in enumerate(paths)}
+    pool = ThreadPoolExecutor(max_workers=max(1, jobs))
+    try:
+        futures = {pool.submit(grade_submission, lab, path, options, sandbox, calls, fingerprint): index
+                   for index, path in enumerate(paths)}
         for future in as_completed(futures):
             index = futures[future]
             grades[index] = future.result()
             if on_done is not None:
                 on_done(index, grades[index])
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    if fingerprint is not None:
+        fingerprint.verify(f"the last of {len(paths)} submissions", full=True)
     return [grade for grade in grades if grade is not None]

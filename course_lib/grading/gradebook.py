@@ -7,6 +7,10 @@ died``, ``timed out``) has the points it earned before it stopped.
 
 Feedback goes into ``<csv stem>-feedback/`` next to the CSV, one Markdown file
 per submission, named after the submission's file name.
+
+A large class is graded in shards (:func:`shard`: disjoint slices of the
+submissions sorted by name, one per machine or array task), whose gradebooks and
+feedback :func:`merge_gradebooks` joins.
 """
 
 from __future__ import annotations
@@ -19,8 +23,8 @@ from pathlib import Path, PurePath
 from .grade import SubmissionGrade
 from .notebooks import Lab
 
-__all__ = ["feedback_folder", "feedback_names", "format_points", "render_feedback", "submission_labels",
-           "write_feedback", "write_gradebook"]
+__all__ = ["MergeError", "feedback_folder", "feedback_names", "format_points", "merge_gradebooks", "render_feedback",
+           "shard", "submission_labels", "write_feedback", "write_gradebook"]
 
 
 def format_points(points: float | None) -> str:
@@ -134,3 +138,84 @@ def write_feedback(folder: Path, lab: Lab, labels: Sequence[str], grades: Sequen
         path.write_text(render_feedback(label, lab, grade), encoding="utf-8")
         paths.append(path)
     return paths
+
+
+def shard(items: Sequence, number: int, count: int) -> list[int]:
+    """Indices of the ``number``-th (1-based) of ``count`` disjoint, contiguous slices of ``items`` sorted by name.
+
+    Every item is in exactly one slice; slice sizes differ by at most one.
+
+    Raises
+    ------
+    ValueError
+        Unless ``1 <= number <= count``.
+    """
+    if not 1 <= number <= count:
+        raise ValueError(f"shard {number}/{count}: K must be between 1 and N")
+    order = sorted(range(len(items)), key=lambda index: (str(items[index]), index))
+    size, extra = divmod(len(order), count)
+    start = (number - 1) * size + min(number - 1, extra)
+    return sorted(order[start:start + size + (1 if number <= extra else 0)])
+
+
+class MergeError(ValueError):
+    """Gradebooks that cannot be merged (different labs or columns, a submission in two of them, a clash)."""
+
+
+def merge_gradebooks(parts: Sequence[Path], out: Path) -> int:
+    """Join the gradebooks of several shards (and their feedback folders) into one.
+
+    Parameters
+    ----------
+    parts : sequence of Path
+        The shards' CSV files; their rows are kept in this order.
+    out : Path
+        The merged CSV; the feedback files of every part are copied into its feedback folder.
+
+    Returns
+    -------
+    int
+        Number of submissions in the merged gradebook.
+
+    Raises
+    ------
+    MergeError
+        When the parts' headers differ, a submission or feedback file appears in two
+        parts, or ``out`` is one of the parts. Nothing is written then.
+    """
+    if out.resolve() in {part.resolve() for part in parts}:
+        raise MergeError(f"--out {out} is one of the gradebooks to merge")
+    header, rows, seen = None, [], {}
+    feedback: dict[str, Path] = {}
+    for part in parts:
+        try:
+            with open(part, newline="", encoding="utf-8") as file:
+                table = list(csv.reader(file))
+        except OSError as error:
+            raise MergeError(f"cannot read {part}: {error.strerror}") from None
+        if not table or table[0][:1] != ["submission"] or table[0][-3:] != ["total", "max", "status"]:
+            raise MergeError(f"{part} is not a gradebook of course-lab grade")
+        if header is None:
+            header = table[0]
+        elif table[0] != header:
+            raise MergeError(f"{part} has other columns than {parts[0]} (another lab?): {table[0]} != {header}")
+        for row in table[1:]:
+            if row[0] in seen:
+                raise MergeError(f"{row[0]} is in both {seen[row[0]]} and {part}")
+            seen[row[0]] = part
+            rows.append(row)
+        folder = feedback_folder(part)
+        for path in sorted(folder.glob("*.md")) if folder.is_dir() else ():
+            if path.name in feedback:
+                raise MergeError(f"feedback {path.name} is in both {feedback[path.name].parent} and {folder}")
+            feedback[path.name] = path
+    out.parent.mkdir(parents=True, exist_ok=True)
+    with open(out, "w", newline="", encoding="utf-8") as file:
+        writer = csv.writer(file)
+        writer.writerow(header or [])
+        writer.writerows(rows)
+    target = feedback_folder(out)
+    target.mkdir(parents=True, exist_ok=True)
+    for name, path in feedback.items():
+        (target / name).write_bytes(path.read_bytes())
+    return len(rows)

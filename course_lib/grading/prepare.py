@@ -16,8 +16,10 @@ on cell positions. Cells are matched by the ids in their metadata:
 
 The prepared notebook holds only code cells: a grader probe first (it imports
 what the lab's setup imports, so a broken environment is told apart from wrong
-answers), then the student's code cells and the checks. Every cell is tagged
-``nbval-ignore-output``: a check passes when it runs without error.
+answers), then the student's code cells and, where the checks go, the grader's
+export cells: each evaluates the arguments of the instructor's check call and
+hands them over as data (:mod:`.export`); the check itself runs later in a
+trusted process (:mod:`.evaluate`). Every cell is tagged ``nbval-ignore-output``.
 """
 
 from __future__ import annotations
@@ -29,15 +31,19 @@ from typing import Any, Literal
 import nbformat
 from nbformat import NotebookNode
 
+from .checkcells import CheckCall, check_calls
 from .notebooks import (
     CHECK_TAG, Lab, UnreadableSubmission, cell_source, cell_tags, claimed_grade_id, exercise_id,
     is_claimed_check,
 )
 
-__all__ = ["CellRole", "PreparedSubmission", "check_same_lab", "prepare_submission", "probe_source"]
+__all__ = ["CellRole", "EXPORT_KEY", "PreparedSubmission", "check_same_lab", "export_source", "prepare_submission",
+           "probe_source"]
 
 #: Ignore the outputs (only errors count); kept from student cells: skip and expected errors.
 IGNORE_OUTPUT_TAG = "nbval-ignore-output"
+#: Metadata key of the grader's export cells (read by :mod:`.recorder`).
+EXPORT_KEY = "course_lab_export"
 _KEPT_STUDENT_TAGS = ("nbval-skip", "raises-exception")
 
 #: Share of the source's other cells (text, setup code) that must appear verbatim in a
@@ -174,7 +180,7 @@ def probe_source(lab: Lab) -> str:
     packages cannot be imported is reported as such; inside a function it
     leaves no names behind for the student's code to rely on.
     """
-    imports = ["import course_lib.checks"]
+    imports = ["import course_lib.checks", "import course_lib.grading.export"]
     for cell in lab.notebook.cells:
         if cell.cell_type == "code" and not _is_lab_cell(cell):
             imports += [line for line in _top_level_imports(cell.source) if line not in imports]
@@ -183,10 +189,20 @@ def probe_source(lab: Lab) -> str:
             f"def _course_lab_probe():\n{body}\n\n\n_course_lab_probe()\ndel _course_lab_probe\n")
 
 
-def _check_cell(lab: Lab, grade_id: str) -> NotebookNode:
+def export_source(call: CheckCall) -> str:
+    """Code of the export cell that stands where the check ``call`` goes."""
+    spec = {"grade_id": call.grade_id, "module": call.module, "attribute": call.attribute, "path": list(call.path),
+            "function": call.function, "args": list(call.args), "kwargs": [list(pair) for pair in call.kwargs]}
+    names = ", ".join(call.expressions) or "no answers"
+    return (f"# course-lab grader: check {call.grade_id} runs in the grader; this cell hands it your answers "
+            f"({names})\n__import__('course_lib.grading.export', fromlist=['export_answers'])"
+            f".export_answers({spec!r}, globals())\n")
+
+
+def _check_cell(lab: Lab, grade_id: str, call: CheckCall) -> NotebookNode:
     item = next(item for item in lab.items if item.grade_id == grade_id)
-    return nbformat.v4.new_code_cell(
-        item.cell.source, metadata={"tags": [CHECK_TAG, IGNORE_OUTPUT_TAG], "grade": dict(item.cell.metadata.grade)})
+    return nbformat.v4.new_code_cell(export_source(call), metadata={
+        "tags": [CHECK_TAG, IGNORE_OUTPUT_TAG], "grade": dict(item.cell.metadata.grade), EXPORT_KEY: grade_id})
 
 
 def _student_cell(cell: Any) -> NotebookNode:
@@ -224,7 +240,8 @@ def _exercise_cells(entries: list[_Entry], grade_id: str) -> list[int]:
             and entry.cell.get("cell_type") == "code"]
 
 
-def prepare_submission(lab: Lab, submission: NotebookNode) -> PreparedSubmission:
+def prepare_submission(lab: Lab, submission: NotebookNode,
+                       calls: dict[str, CheckCall] | None = None) -> PreparedSubmission:
     """Build the notebook to run for one submission.
 
     Parameters
@@ -233,11 +250,19 @@ def prepare_submission(lab: Lab, submission: NotebookNode) -> PreparedSubmission
         The instructor's lab.
     submission : NotebookNode
         The student's notebook (already checked with :func:`check_same_lab`).
+    calls : dict, optional
+        The lab's parsed check cells (:func:`.checkcells.check_calls`), when already known.
 
     Returns
     -------
     PreparedSubmission
+
+    Raises
+    ------
+    CheckCellError
+        When a check cell of the lab is not of the form the grader can evaluate.
     """
+    calls = check_calls(lab) if calls is None else calls
     instructor = {item.grade_id: item for item in lab.items}
     entries: list[_Entry] = []
     notes: list[str] = []
@@ -277,7 +302,7 @@ def prepare_submission(lab: Lab, submission: NotebookNode) -> PreparedSubmission
     roles = [CellRole("probe")]
     for entry in entries:
         if entry.role.kind == "check":
-            cells.append(_check_cell(lab, entry.role.grade_id))
+            cells.append(_check_cell(lab, entry.role.grade_id, calls[entry.role.grade_id]))
         elif entry.cell.get("cell_type") == "code":
             cells.append(_student_cell(entry.cell))
         else:

@@ -11,11 +11,16 @@ run, so a run killed half-way still leaves what it did:
   cell raised; ``ename`` and ``evalue`` say what), ``timeout`` (interrupted at
   the time limit), ``kernel stopped`` (the kernel is gone; ``kernel_exit`` is
   its exit code) or ``internal``;
+- ``{"event": "answers", "index": N, "grade_id": ..., "payload": ...}`` for each
+  grader's export cell (see :mod:`.export`): the answers it displayed;
 - ``{"event": "setup error", "message": ...}`` when the kernel cannot start;
 - ``{"event": "finished"}`` at the end of the session.
 
 A cell passes when it executed without error: outputs are not compared (the
 grader tags every cell ``nbval-ignore-output``).
+
+The recorder runs next to the student's kernel (in the same sandbox), so what it
+writes is treated by the grader as untrusted data: it decides no points.
 """
 
 from __future__ import annotations
@@ -27,6 +32,10 @@ import pytest
 
 #: Longest text kept per output field, so a flood of prints cannot bloat the record.
 MAX_TEXT = 4000
+#: MIME type of the answers an export cell displays (as :data:`course_lib.grading.export.MIME`).
+ANSWERS_MIME = "application/vnd.course-lab.answers+json"
+#: Metadata key by which the grader marks its export cells in the prepared notebook.
+EXPORT_KEY = "course_lab_export"
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:
@@ -104,6 +113,13 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo) -> None:
                                  "message": _clip(f"{call.excinfo.typename}: {call.excinfo.value}")})
     elif call.when == "call":
         _write(item.config, _cell_event(item, call))
+        export = item.cell.metadata.get(EXPORT_KEY)
+        if export:
+            payloads = [output["data"][ANSWERS_MIME] for output in getattr(item, "test_outputs", None) or []
+                        if output.get("output_type") == "display_data" and ANSWERS_MIME in output.get("data", {})]
+            if payloads:
+                _write(item.config, {"event": "answers", "index": item.cell_num, "grade_id": export,
+                                     "payload": payloads[-1]})
     return None
 
 

@@ -7,15 +7,19 @@ same name into the output folder in which
   replaced by a line raising ``NotImplementedError`` that names the exercise;
 - exercise and check cells have no outputs and no execution counts;
 - all other cells, their outputs, and all metadata (widget state included)
-  are unchanged.
+  are unchanged;
+- a check module kept next to the lab (rather than in the course library) is
+  copied along, so that the release can import its checks.
 
 All labs are checked before anything is written, so an error leaves the
-output folder as it was.
+output folder as it was. A lab whose check cells the grader could not evaluate
+outside the student's process (see :mod:`.checkcells`) is refused.
 """
 
 from __future__ import annotations
 
 import copy
+import shutil
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -23,7 +27,8 @@ from pathlib import Path
 import nbformat
 from nbformat import NotebookNode
 
-from .notebooks import EXERCISE_TAG, cell_tags, exercise_id, is_claimed_check
+from .checkcells import check_calls, lint_lab
+from .notebooks import EXERCISE_TAG, LabError, cell_tags, exercise_id, is_claimed_check, load_lab
 from .solutions import SolutionMarkerError, find_solution_regions, strip_solutions
 
 __all__ = ["ReleaseError", "ReleasedLab", "release_labs", "released_notebook"]
@@ -47,12 +52,15 @@ class ReleasedLab:
         Every line of every solution region (markers excluded).
     warnings : list of str
         Things the instructor should look at, e.g. an exercise without solution region.
+    modules : list of Path
+        Check modules kept next to the lab (not in the course library), released with it.
     """
 
     source: Path
     notebook: NotebookNode
     removed_lines: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    modules: list[Path] = field(default_factory=list)
 
 
 def _clear_outputs(cell: NotebookNode) -> None:
@@ -76,7 +84,8 @@ def released_notebook(source: Path) -> ReleasedLab:
     ------
     ReleaseError
         When the file cannot be read, or a cell's solution markers are
-        unbalanced or malformed, or a markdown/raw cell contains a marker.
+        unbalanced or malformed, or a markdown/raw cell contains a marker, or a
+        check cell is not one call of a check on the answers.
     """
     if source.suffix != ".ipynb" or not source.is_file():
         raise ReleaseError(f"not a lab notebook (.ipynb file): {source}")
@@ -84,7 +93,19 @@ def released_notebook(source: Path) -> ReleasedLab:
         notebook = nbformat.read(source, as_version=4)
     except Exception as error:  # nbformat raises many kinds for malformed files
         raise ReleaseError(f"cannot read {source}: {error}") from None
-    released = ReleasedLab(source, copy.deepcopy(notebook))
+    modules: list[Path] = []
+    try:
+        lab = load_lab(source)
+        problems = lint_lab(lab)
+        if not problems:
+            from .grade import local_check_modules
+            modules = [source.parent / f"{name}.py" for name in local_check_modules(lab, check_calls(lab))]
+    except LabError:
+        problems = []  # no gradable checks: nothing the grader must evaluate
+    if problems:
+        raise ReleaseError(problems[0] + ("" if len(problems) == 1 else f" (and {len(problems) - 1} more check "
+                                          "cells; course-lab lint lists them all)"))
+    released = ReleasedLab(source, copy.deepcopy(notebook), modules=modules)
     for number, cell in enumerate(released.notebook.cells, start=1):
         exercise = exercise_id(cell)
         where = f"{source}, cell {number}" + (f" (exercise {exercise})" if exercise else "")
@@ -145,4 +166,6 @@ def release_labs(sources: Sequence[Path], out_dir: Path) -> list[ReleasedLab]:
     target.mkdir(parents=True, exist_ok=True)
     for lab in released:
         nbformat.write(lab.notebook, target / lab.source.name)
+        for module in lab.modules:
+            shutil.copyfile(module, target / module.name)
     return released

@@ -1,19 +1,24 @@
-"""Run one prepared notebook with nbval, in a fresh folder, within time limits.
+"""Run one prepared notebook with nbval, in a sandbox, within time limits.
 
-Each run gets its own temporary folder::
+Each run gets a temporary folder on the grader's side holding the run's input
+folder ``in/``: the prepared notebook, the lab's data files (and check modules
+kept next to the lab), and an empty ``pytest.ini`` so that the project's pytest
+configuration is not used. The run itself, started by :mod:`.inside`:
 
-    <run>/pytest.ini        empty: the project's pytest configuration is not used
-    <run>/record.jsonl      written by :mod:`course_lib.grading.recorder`
-    <run>/pytest.log        pytest's own output, for diagnosing a grader error
-    <run>/work/<lab>.ipynb  the prepared notebook; the kernel's working folder,
-                            with copies of the lab's sibling data files
+- copies ``in/`` into its scratch folder and runs pytest there with no plugins
+  but nbval and the recorder; nbval starts a kernel of this same environment
+  (``--nbval-current-env``) whose working folder is the copy;
+- under :class:`.sandbox.Sandbox` (the default) sees nothing of the machine but the
+  system, the course environment and ``in/`` (read-only) and writes only its
+  private scratch folder; without it (``sandbox=None``), the scratch folder is
+  ``scratch/`` in the temporary folder and the run has the grader's rights;
+- reports every cell's outcome and the answers of each check as JSON lines on a
+  pipe (see :mod:`.recorder`), read here with a size limit. Those lines come from
+  next to the student's code and decide no points: the checks run elsewhere.
 
-pytest runs with this interpreter (``sys.executable``) and no plugins but
-nbval and the recorder, and nbval starts a kernel of this same environment
-(``--nbval-current-env``). Every cell is bounded by the cell time limit (nbval
-interrupts it); the whole run is bounded too, and when it overruns, pytest, the
-kernel and anything the submission started are killed. The folder is removed
-afterwards; the submitted file itself is never touched.
+Every cell is bounded by the cell time limit (nbval interrupts it); the whole run
+is bounded too, and when it overruns, everything it started is killed. The folder
+is removed afterwards; the submitted file itself is never touched.
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -33,8 +39,12 @@ import nbformat
 from .notebooks import Lab
 from .prepare import PreparedSubmission
 from .processes import RUN_TOKEN_VARIABLE, end_marked_processes, kill_process_group, new_run_token
+from .sandbox import INBOX, SCRATCH, Sandbox, limits, sandbox_environment
 
 __all__ = ["CellOutcome", "RunOptions", "RunRecord", "copy_data_files", "run_prepared"]
+
+#: Most bytes of the record read from a run; the rest is dropped and the run marked.
+MAX_RECORD_BYTES = 256 * 2**20
 
 #: Files next to a lab that are never copied into the working folder: notebooks and
 #: Python sources (the labs' own sources hold the solutions).
@@ -54,11 +64,17 @@ class RunOptions:
         kernel start-up allowance plus, per code cell, the cell limit and a margin.
     kernel_startup_timeout : float
         Seconds the kernel may take to start.
+    memory_mb : int
+        Address-space limit of each process of the run, in MiB.
+    scratch_mb : int
+        Size of the writable scratch folder, in MiB (the largest file without the sandbox).
     """
 
     cell_timeout: float = 60.0
     total_timeout: float | None = None
     kernel_startup_timeout: float = 60.0
+    memory_mb: int = 4096
+    scratch_mb: int = 512
 
     def limit_for(self, code_cells: int) -> float:
         """The whole-run limit for a notebook with ``code_cells`` code cells."""
@@ -107,9 +123,12 @@ class RunRecord:
         The end of pytest's output.
     seconds : float
         Wall time of the run.
+    answers : dict
+        Grade id -> the payload its export cell displayed (untrusted data).
     """
 
     cells: dict[int, CellOutcome] = field(default_factory=dict)
+    answers: dict[str, object] = field(default_factory=dict)
     setup_error: str | None = None
     finished: bool = False
     timed_out: bool = False
@@ -118,63 +137,95 @@ class RunRecord:
     seconds: float = 0.0
 
 
-def copy_data_files(lab_folder: Path, work: Path) -> list[str]:
-    """Copy the regular files next to the lab (no notebooks, Python sources or hidden files) into ``work``."""
+def copy_data_files(lab_folder: Path, work: Path, modules: tuple[str, ...] = ()) -> list[str]:
+    """Copy the regular files next to the lab into ``work``.
+
+    Not copied: notebooks, Python sources (a lab's paired source holds its
+    solutions) and hidden files; except the check modules named in ``modules``
+    (``"lab99_checks"`` for ``lab99_checks.py`` next to the lab).
+    """
     copied = []
     for path in sorted(lab_folder.iterdir()):
-        if path.is_file() and not path.name.startswith(".") and path.suffix not in _NOT_DATA_SUFFIXES:
+        wanted = path.suffix == ".py" and path.stem in modules
+        if path.is_file() and not path.name.startswith(".") and (wanted or path.suffix not in _NOT_DATA_SUFFIXES):
             shutil.copy2(path, work / path.name)
             copied.append(path.name)
     return copied
 
 
-def _pytest_command(notebook: Path, ini: Path, record: Path, options: RunOptions) -> list[str]:
+def _pytest_arguments(notebook: str, ini: str, record: str, options: RunOptions) -> list[str]:
     return [
-        sys.executable, "-m", "pytest", str(notebook),
-        "-c", str(ini), "--rootdir", str(ini.parent), "-o", "addopts=", "--noconftest",
+        notebook, "-c", ini, "--rootdir", str(Path(notebook).parent.parent), "-o", "addopts=", "--noconftest",
         "-p", "no:cacheprovider", "-p", "nbval.plugin", "-p", "course_lib.grading.recorder",
         "--nbval", "--nbval-current-env",
         f"--nbval-cell-timeout={options.cell_timeout:g}",
         f"--nbval-kernel-startup-timeout={options.kernel_startup_timeout:g}",
-        f"--grading-record={record}", "-q", "--color=no",
+        f"--grading-record={record}", "-q", "--color=no", "-p", "no:warnings",
     ]
 
 
-def _environment(token: str) -> dict[str, str]:
-    environment = {name: value for name, value in os.environ.items()
-                   if name not in ("PYTEST_ADDOPTS", "PYTEST_PLUGINS")}
-    environment.update({
-        "PYTEST_DISABLE_PLUGIN_AUTOLOAD": "1",  # only the plugins named on the command line
-        "PYTHONDONTWRITEBYTECODE": "1",
-        RUN_TOKEN_VARIABLE: token,
-    })
-    return environment
+class _RecordReader(threading.Thread):
+    """Reads the run's record from the pipe, keeping at most :data:`MAX_RECORD_BYTES`."""
+
+    def __init__(self, fd: int, limit: int = MAX_RECORD_BYTES, tail: bool = False):
+        super().__init__(daemon=True)
+        self.fd = fd
+        self.limit = limit
+        self.tail = tail
+        self.chunks: list[bytes] = []
+        self.size = 0
+        self.overflow = False
+
+    def run(self) -> None:
+        try:
+            while True:
+                chunk = os.read(self.fd, 1 << 20)
+                if not chunk:
+                    break
+                if self.tail:  # keep only the end (pytest's log)
+                    self.chunks = [(b"".join(self.chunks) + chunk)[-self.limit:]]
+                    continue
+                if self.size + len(chunk) > self.limit:
+                    self.overflow = True
+                    continue
+                self.chunks.append(chunk)
+                self.size += len(chunk)
+        except OSError:
+            pass
+
+    @property
+    def text(self) -> str:
+        return b"".join(self.chunks).decode("utf-8", errors="replace")
 
 
-def _read_record(path: Path, record: RunRecord) -> None:
-    if not path.exists():
-        return
-    for line in path.read_text(encoding="utf-8", errors="replace").splitlines():
+def _read_record(text: str, record: RunRecord, graded: set[str]) -> None:
+    for line in text.splitlines():
         try:
             event = json.loads(line)
-        except json.JSONDecodeError:  # a line cut short by a kill
+        except (json.JSONDecodeError, RecursionError):  # a line cut short by a kill, or junk
+            continue
+        if not isinstance(event, dict):
             continue
         kind = event.get("event")
         if kind == "cell" and isinstance(event.get("index"), int):
             record.cells[event["index"]] = CellOutcome(
-                event["index"], str(event.get("outcome", "internal")), str(event.get("stdout", "")),
-                str(event.get("ename", "")), str(event.get("evalue", "")), str(event.get("message", "")),
-                float(event.get("seconds", 0.0)),
+                event["index"], str(event.get("outcome", "internal")), str(event.get("stdout", ""))[:4000],
+                str(event.get("ename", ""))[:4000], str(event.get("evalue", ""))[:4000],
+                str(event.get("message", ""))[:4000],
+                float(event["seconds"]) if isinstance(event.get("seconds"), (int, float)) else 0.0,
                 event["kernel_exit"] if isinstance(event.get("kernel_exit"), int) else None,
                 event["grade_id"] if isinstance(event.get("grade_id"), str) else None)
+        elif kind == "answers" and event.get("grade_id") in graded and event["grade_id"] not in record.answers:
+            record.answers[event["grade_id"]] = event.get("payload")
         elif kind == "setup error":
-            record.setup_error = str(event.get("message", ""))
+            record.setup_error = str(event.get("message", ""))[:4000]
         elif kind == "finished":
             record.finished = True
 
 
-def run_prepared(prepared: PreparedSubmission, lab: Lab, options: RunOptions) -> RunRecord:
-    """Run ``prepared`` with nbval and collect every cell's outcome.
+def run_prepared(prepared: PreparedSubmission, lab: Lab, options: RunOptions, sandbox: Sandbox | None = None,
+                 modules: tuple[str, ...] = ()) -> RunRecord:
+    """Run ``prepared`` with nbval and collect every cell's outcome and the checks' answers.
 
     Parameters
     ----------
@@ -183,7 +234,11 @@ def run_prepared(prepared: PreparedSubmission, lab: Lab, options: RunOptions) ->
     lab : Lab
         Its lab (for the notebook's file name and the data files next to it).
     options : RunOptions
-        Time limits.
+        Time and memory limits.
+    sandbox : Sandbox or None
+        The sandbox to run in; ``None`` runs without one.
+    modules : tuple of str
+        Check modules kept next to the lab, copied with its data files.
 
     Returns
     -------
@@ -194,18 +249,38 @@ def run_prepared(prepared: PreparedSubmission, lab: Lab, options: RunOptions) ->
     start = time.monotonic()
     with tempfile.TemporaryDirectory(prefix="course-lab-grade-", ignore_cleanup_errors=True) as folder:
         run = Path(folder)
-        work = run / "work"
-        work.mkdir()
-        copy_data_files(lab.path.parent, work)
-        notebook = work / lab.path.name
-        nbformat.write(prepared.notebook, notebook)
-        ini = run / "pytest.ini"
-        ini.write_text("[pytest]\n", encoding="utf-8")
-        record_path, log_path = run / "record.jsonl", run / "pytest.log"
-        with open(log_path, "wb") as log:
+        inbox = run / "in"
+        inbox.mkdir()
+        copy_data_files(lab.path.parent, inbox, modules)
+        nbformat.write(prepared.notebook, inbox / lab.path.name)
+        (inbox / "pytest.ini").write_text("[pytest]\n", encoding="utf-8")
+        if sandbox is not None:
+            seen_inbox, scratch = INBOX, SCRATCH
+            environment = sandbox.environment()
+        else:
+            seen_inbox, scratch = str(inbox), str(run / "scratch")
+            for name in ("tmp", "home"):
+                (run / "scratch" / name).mkdir(parents=True)
+            environment = sandbox_environment(scratch)
+        environment[RUN_TOKEN_VARIABLE] = token
+        read_end, write_end = os.pipe()
+        argv = [sys.executable, "-m", "course_lib.grading.inside", seen_inbox, f"{scratch}/work", "--",
+                *_pytest_arguments(f"{scratch}/work/{lab.path.name}", f"{seen_inbox}/pytest.ini",
+                                   f"/dev/fd/{write_end}", options)]
+        command = sandbox.command(inbox, argv, environment) if sandbox is not None else argv
+        log_read, log_write = os.pipe()
+        reader, log = _RecordReader(read_end), _RecordReader(log_read, 3000, tail=True)
+        reader.start()
+        log.start()
+        try:
             process = subprocess.Popen(
-                _pytest_command(notebook, ini, record_path, options), cwd=run, env=_environment(token),
-                stdin=subprocess.DEVNULL, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+                command, cwd=scratch if sandbox is None else run, env=environment if sandbox is None else
+                {"PATH": os.environ.get("PATH", "/usr/bin:/bin"), RUN_TOKEN_VARIABLE: token},
+                stdin=subprocess.DEVNULL, stdout=log_write, stderr=subprocess.STDOUT, start_new_session=True,
+                pass_fds=(write_end,), preexec_fn=limits(options.memory_mb, options.scratch_mb))
+            os.close(write_end)
+            os.close(log_write)
+            write_end = log_write = -1
             try:
                 process.wait(timeout=record.limit)
             except subprocess.TimeoutExpired:
@@ -214,7 +289,16 @@ def run_prepared(prepared: PreparedSubmission, lab: Lab, options: RunOptions) ->
             finally:
                 end_marked_processes(token)
                 process.wait()
-        _read_record(record_path, record)
-        record.log_tail = log_path.read_text(encoding="utf-8", errors="replace")[-3000:]
+        finally:
+            for fd in (write_end, log_write):
+                if fd >= 0:
+                    os.close(fd)
+            reader.join(timeout=5)
+            log.join(timeout=5)
+            os.close(read_end)
+            os.close(log_read)
+        graded = {role.grade_id for role in prepared.roles if role.kind == "check" and role.grade_id}
+        _read_record(reader.text, record, graded)
+        record.log_tail = log.text
     record.seconds = time.monotonic() - start
     return record

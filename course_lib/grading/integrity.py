@@ -1,0 +1,123 @@
+"""Proof that grading changed nothing on disk: the course library, the lab and the submissions.
+
+A :class:`Fingerprint` holds, for every file it watches, its SHA-256 and its
+status (size, inode, modification and change times, in nanoseconds). After each
+submission :meth:`Fingerprint.verify` compares the status of every file and hashes
+again every file of the course library and the lab (they are small) and every
+file whose status moved. A write always moves a file's change time, which no
+program can set back, so a file rewritten with the same bytes and an old
+modification time is caught too. At the end of a run everything is hashed again.
+
+Byte-code caches (``__pycache__``) are not watched: other Python processes write
+them, and the trusted check process never reads them (it keeps its own cache
+elsewhere, see :mod:`.evaluate`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+__all__ = ["Fingerprint", "IntegrityError"]
+
+
+class IntegrityError(RuntimeError):
+    """A watched file changed, appeared or vanished while grading."""
+
+
+@dataclass(frozen=True)
+class _State:
+    digest: str | None
+    status: tuple | None
+
+
+def _status(path: Path) -> tuple | None:
+    try:
+        info = path.stat()
+    except OSError:
+        return None
+    return (info.st_size, info.st_ino, info.st_mtime_ns, info.st_ctime_ns)
+
+
+def _digest(path: Path) -> str | None:
+    hasher = hashlib.sha256()
+    try:
+        with open(path, "rb") as file:
+            for block in iter(lambda: file.read(1 << 20), b""):
+                hasher.update(block)
+    except OSError:
+        return None
+    return hasher.hexdigest()
+
+
+def _files(folder: Path) -> list[Path]:
+    found = []
+    for root, folders, names in os.walk(folder):
+        folders[:] = [name for name in folders if name != "__pycache__"]
+        found.extend(Path(root) / name for name in names)
+    return sorted(found)
+
+
+class Fingerprint:
+    """The state of the watched files, taken now.
+
+    Parameters
+    ----------
+    folders : iterable of Path
+        Folders watched as a whole (every file under them, new ones too), e.g. the course library.
+    always_hashed : iterable of Path
+        Files hashed at every verification (the lab notebook, its check modules).
+    files : iterable of Path
+        Files whose status is compared at every verification and that are hashed
+        when it moved (the submissions).
+    """
+
+    def __init__(self, folders: Iterable[Path] = (), always_hashed: Iterable[Path] = (), files: Iterable[Path] = ()):
+        self.folders = [Path(folder) for folder in folders]
+        self.always_hashed = {Path(path) for path in always_hashed}
+        self.files = {Path(path) for path in files}
+        self.states = {path: _State(_digest(path), _status(path)) for path in self._watched()}
+
+    def _watched(self) -> set[Path]:
+        watched = set(self.always_hashed) | self.files
+        for folder in self.folders:
+            watched.update(_files(folder))
+        return watched
+
+    def changes(self, full: bool = False) -> list[str]:
+        """What changed since the fingerprint was taken (empty when nothing did).
+
+        Parameters
+        ----------
+        full : bool
+            Hash every file again, not only those whose status moved.
+        """
+        changed = []
+        for path in sorted(self._watched() | set(self.states)):
+            before = self.states.get(path)
+            status = _status(path)
+            if before is None:
+                changed.append(f"{path} appeared")
+                continue
+            if status is None:
+                if before.status is not None:
+                    changed.append(f"{path} was deleted")
+                continue
+            library = path not in self.files
+            if status != before.status or full or library:
+                if _digest(path) != before.digest:
+                    changed.append(f"{path} was modified")
+                elif status != before.status:
+                    changed.append(f"{path} was written to (same bytes, but its change time moved)")
+        return changed
+
+    def verify(self, after: str, full: bool = False) -> None:
+        """Raise :class:`IntegrityError` naming ``after`` (what was just graded) if anything changed."""
+        changed = self.changes(full)
+        if changed:
+            shown = "; ".join(changed[:5]) + (f"; and {len(changed) - 5} more" if len(changed) > 5 else "")
+            raise IntegrityError(f"after grading {after}, files the grading must never change have changed: "
+                                 f"{shown}. The run was stopped; restore them (e.g. from git) before grading again")
