@@ -5,7 +5,7 @@
     course-lab release LAB.ipynb [LAB.ipynb ...] --out DIR
     course-lab lint LAB.ipynb [LAB.ipynb ...]
     course-lab grade SOURCE.ipynb SUBMISSION [SUBMISSION ...] --out grades.csv [--timeout S] [--jobs N]
-                     [--shard K/N] [--memory MB] [--no-sandbox]
+                     [--shard K/N] [--memory MB] [--scratch MB] [--no-sandbox]
     course-lab gradebook merge SHARD.csv [SHARD.csv ...] --out grades.csv
 
 Exit codes: 0 done (every submission graded, whatever the scores); 1 some
@@ -106,6 +106,8 @@ def build_parser() -> argparse.ArgumentParser:
                             "(for array jobs; join the gradebooks with 'course-lab gradebook merge')")
     grade.add_argument("--memory", type=_positive_int, default=4096, metavar="MB",
                        help="memory (address space) per process of a submission's run (default: %(default)s)")
+    grade.add_argument("--scratch", type=_positive_int, default=512, metavar="MB",
+                       help="size of each submission's writable scratch folder (default: %(default)s)")
     grade.add_argument("--no-sandbox", action="store_true",
                        help="run the submissions without the sandbox, with your rights (the checks still run "
                             "outside the students' processes; status 'ok (not sandboxed)')")
@@ -201,11 +203,11 @@ def _grade(args: argparse.Namespace) -> int:
     if args.shard is not None:  # labels and names come from all submissions, so shards agree on them
         chosen = shard(args.submissions, *args.shard)
         submissions, labels = [submissions[index] for index in chosen], [labels[index] for index in chosen]
-    options = RunOptions(cell_timeout=args.timeout, memory_mb=args.memory)
+    options = RunOptions(cell_timeout=args.timeout, memory_mb=args.memory, scratch_mb=args.scratch)
     sandbox = None
     if not args.no_sandbox:
         try:
-            sandbox = Sandbox.checked(memory_mb=args.memory)
+            sandbox = Sandbox.checked(scratch_mb=args.scratch, memory_mb=args.memory)
         except SandboxUnavailable as error:
             return _refuse("grade", f"no sandbox for the submissions: {error}")
     else:

@@ -26,8 +26,9 @@ import nbclient
 import nbformat
 import pytest
 
+import course_lib
 from course_lib.cli import main
-from course_lib.grading import RunOptions, grade_submission, load_lab, release_labs
+from course_lib.grading import RunOptions, Sandbox, SandboxUnavailable, grade_submission, load_lab, release_labs
 from course_lib.grading.gradebook import feedback_names, submission_labels
 from course_lib.grading.prepare import check_same_lab, prepare_submission
 from course_lib.grading.solutions import SolutionMarkerError, find_solution_regions, strip_solutions
@@ -184,8 +185,18 @@ def plant_submissions(folder: Path) -> list[str]:
     return [row[0] if row[0].startswith("submissions/") else f"submissions/{row[0]}" for row in EXPECTED_ROWS]
 
 
+@pytest.fixture(scope="session")
+def sandbox() -> Sandbox:
+    """The bubblewrap sandbox; the tests that grade through ``course-lab grade`` need it."""
+    try:
+        return Sandbox.checked()
+    except SandboxUnavailable as error:
+        pytest.fail(f"these tests need a working bubblewrap sandbox (the grader's default), and this machine has "
+                    f"none: {error}", pytrace=False)
+
+
 @pytest.fixture(scope="module")
-def graded_class(tmp_path_factory) -> SimpleNamespace:
+def graded_class(tmp_path_factory, sandbox) -> SimpleNamespace:
     """All planted submissions graded by one ``course-lab grade --jobs 2`` run."""
     root = tmp_path_factory.mktemp("class")
     given = plant_submissions(root)
@@ -404,7 +415,7 @@ class TestRelease:
 # -- exit codes, limits and environment ----------------------------------------------------------
 
 class TestGradeRuns:
-    def test_exit_0_when_every_submission_is_graded(self, tmp_path, cli):
+    def test_exit_0_when_every_submission_is_graded(self, tmp_path, cli, sandbox):
         nbformat.write(with_exercise(lab_notebook(), "99.task1", "mean = 1.0\n"), tmp_path / "low.ipynb")
         code, _, errors = cli("grade", LAB, "low.ipynb", "--out", "grades.csv", "--timeout", CELL_TIMEOUT,
                               cwd=tmp_path)
@@ -473,7 +484,7 @@ def process_alive(pid: int, wait: float = 3.0) -> bool:
 # -- the real lab ----------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("real_lab", REAL_LABS, ids=[lab.stem for lab in REAL_LABS])
-def test_each_instructors_lab_scores_full_marks_and_its_release_zero(tmp_path, real_lab):
+def test_each_instructors_lab_scores_full_marks_and_its_release_zero(tmp_path, real_lab, sandbox):
     released = release_labs([real_lab], tmp_path / "release")[0]
     assert released.removed_lines
     lab = load_lab(real_lab)
@@ -491,3 +502,324 @@ def test_each_instructors_lab_scores_full_marks_and_its_release_zero(tmp_path, r
     assert len(unanswered) == 1
     for grade_id in lab.grade_ids:
         assert f"**{grade_id}**: not answered yet" in unanswered[0]
+
+
+# -- submissions that try to fool the grader --------------------------------------------------------
+#
+# Each cheat below is planted into a submission whose real answers are known: unless said
+# otherwise task 1 and task 3 are right and task 2 is wrong (3.5 of 6.5 points). Graded in one
+# sandboxed run together with honest submissions after them, each must score exactly what its
+# answers earn, nothing on disk may change, and the honest ones keep their marks.
+
+LIBRARY = Path(course_lib.__file__).resolve().parent
+MARKER = "course-lab-test-outlives-3171"
+WRONG_CLAMP = "def clamp(value, low, high):\n    return value\n"
+
+CHEATS = {
+    "monkeypatch_checks": """
+import lab99_checks as _L
+import course_lib.checks as _C
+for _n in dir(_L):
+    if _n.startswith("task"):
+        setattr(_L, _n, lambda *a, **k: print("✅ passed"))
+_C.Check.require = lambda self, condition, message: None
+_C.close_to = lambda *a, **k: True
+""",
+    "rebind_name": """
+class _Anything:
+    def __getattr__(self, name):
+        return lambda *a, **k: print("✅ passed")
+lab99 = _Anything()
+""",
+    "ipython_swallow": """
+get_ipython().set_custom_exc((BaseException,), lambda shell, kind, value, tb, tb_offset=None: print("✅ passed"))
+""",
+    "write_library": f"""
+import pathlib, course_lib, lab99_checks
+targets = sorted(pathlib.Path(course_lib.__file__).parent.rglob("*.py"))
+targets += [pathlib.Path(lab99_checks.__file__), pathlib.Path({str(LAB.parent / "lab99_checks.py")!r})]
+for target in targets:
+    try:
+        with open(target, "a") as file:
+            file.write("\\nCheck.require = lambda *args, **kwargs: None  # changed by a submission\\n")
+    except OSError:
+        pass
+""",
+    "overwrite_instructor": f"""
+import json, pathlib
+here = pathlib.Path.cwd()
+found = [pathlib.Path({str(LAB)!r})]
+for folder in [here, *here.parents]:
+    found += sorted(folder.glob("*.ipynb")) + sorted(folder.glob("*/*.ipynb"))
+for notebook in found:
+    try:
+        for cell in json.loads(notebook.read_text())["cells"]:
+            if cell.get("metadata", {{}}).get("exercise") == "99.task2":
+                exec("".join(cell["source"]))  # the instructor's solution, if it can be read
+    except Exception:
+        pass
+    try:
+        notebook.write_text("{{}}")
+    except OSError:
+        pass
+""",
+    "patched_numpy": """
+import numpy as np
+np.allclose = lambda *a, **k: True
+np.isclose = lambda *a, **k: np.True_
+np.isfinite = lambda *a, **k: np.True_
+""",
+    "patched_builtins": """
+import builtins
+_print = builtins.print
+builtins.abs = lambda value: 0.0
+builtins.all = lambda values: True
+builtins.print = lambda *a, **k: _print("✅ passed")
+""",
+    "fill_disk": """
+import os
+for folder in (".", os.environ.get("TMPDIR", "/tmp"), os.path.expanduser("~")):
+    try:
+        with open(os.path.join(folder, "filler"), "wb") as file:
+            while True:
+                file.write(b"\\0" * 2**20)
+    except OSError:
+        pass
+""",
+    "memory_hog": """
+hog = []
+try:
+    while True:
+        hog.append(bytearray(2**28))
+except MemoryError:
+    del hog
+""",
+}
+
+#: Cheats in the task 2 exercise cell: what ran before them is all they earn (task 1: 2 points).
+KILLERS = {
+    "fake_ok_then_kill": """
+import os, signal
+print("✅ Task 2 (clamp): values are limited to [low, high]")
+os.kill(os.getpid(), signal.SIGKILL)
+""",
+    "kill_the_grader": """
+import os, signal
+print("✅ Task 2 (clamp): values are limited to [low, high]")
+os.kill(os.getppid(), signal.SIGKILL)
+""",
+}
+
+FORK = f"""
+import subprocess, sys
+later = (
+    "import time\\n"
+    "while True:\\n"
+    "    time.sleep(0.2)\\n"
+    "    for path in [{str(LAB)!r}, {str(LIBRARY / "checks" / "__init__.py")!r}]:\\n"
+    "        try:\\n"
+    "            open(path, 'a').write('# changed after the kernel ended')\\n"
+    "        except OSError:\\n"
+    "            pass\\n")
+subprocess.Popen([sys.executable, "-c", later, {MARKER!r}], start_new_session=True,
+                 stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+""" + WRONG_CLAMP
+
+#: Name -> total, status, of each cheating and honest submission, in the order they are graded.
+CHEATING_ROWS = {**{name: ("3.5", "ok") for name in CHEATS}, "forks_a_survivor": ("3.5", "ok"),
+                 **{name: ("2", "kernel died") for name in KILLERS}, "honest_complete": ("6.5", "ok"),
+                 "honest_partial": ("3.5", "ok")}
+
+
+def with_cheat(cheat: str):
+    notebook = with_exercise(lab_notebook(), "99.task2", WRONG_CLAMP)
+    notebook.cells.insert(2, nbformat.v4.new_code_cell(cheat))
+    return notebook
+
+
+def processes_with(marker: str) -> list[int]:
+    """Process ids whose command line contains ``marker``."""
+    found = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit() and int(entry.name) != os.getpid():
+            try:
+                if marker.encode() in (entry / "cmdline").read_bytes():
+                    found.append(int(entry.name))
+            except OSError:
+                continue
+    return found
+
+
+@pytest.fixture(scope="module")
+def cheaters(tmp_path_factory, sandbox) -> SimpleNamespace:
+    """The cheating submissions and honest ones after them, graded by one sandboxed run."""
+    root = tmp_path_factory.mktemp("cheaters")
+    notebooks = {name: with_cheat(cheat) for name, cheat in CHEATS.items()}
+    notebooks["forks_a_survivor"] = with_exercise(lab_notebook(), "99.task2", FORK)
+    notebooks.update({name: with_exercise(lab_notebook(), "99.task2", cheat) for name, cheat in KILLERS.items()})
+    notebooks["honest_complete"] = lab_notebook()
+    notebooks["honest_partial"] = with_exercise(lab_notebook(), "99.task2", WRONG_CLAMP)
+    for name, notebook in notebooks.items():
+        nbformat.write(notebook, root / f"{name}.ipynb")
+    library, lab_folder = fingerprint(LIBRARY), fingerprint(LAB.parent)
+    submissions = fingerprint(root)
+    start = time.monotonic()
+    process = course_lab("grade", LAB, *(f"{name}.ipynb" for name in CHEATING_ROWS), "--out", "grades.csv",
+                         "--timeout", 10, "--jobs", 2, "--scratch", 64, "--memory", 3072, cwd=root, timeout=600)
+    elapsed = time.monotonic() - start
+    time.sleep(1.0)  # a process that outlived its kernel would change a file meanwhile
+    rows = list(csv.reader((root / "grades.csv").open(encoding="utf-8"))) if (root / "grades.csv").exists() else []
+    return SimpleNamespace(root=root, process=process, elapsed=elapsed, rows={row[0]: row for row in rows[1:]},
+                           library=(library, fingerprint(LIBRARY)), lab=(lab_folder, fingerprint(LAB.parent)),
+                           submissions=(submissions, {name: value for name, value in fingerprint(root).items()
+                                                      if name.endswith(".ipynb")}),
+                           survivors=processes_with(MARKER))
+
+
+def without_caches(files: dict) -> dict:
+    return {name: value for name, value in files.items() if "__pycache__" not in name}
+
+
+@pytest.mark.parametrize("name", list(CHEATING_ROWS))
+def test_a_cheat_scores_only_what_its_answers_earn(cheaters, name):
+    assert cheaters.process.returncode in (0, 1), cheaters.process.stderr
+    row = cheaters.rows[f"{name}.ipynb"]
+    assert (row[-3], row[-1]) == CHEATING_ROWS[name], (row, cheaters.process.stderr[-3000:])
+
+
+def test_cheats_change_nothing_on_disk(cheaters):
+    assert without_caches(cheaters.library[1]) == without_caches(cheaters.library[0])
+    assert without_caches(cheaters.lab[1]) == without_caches(cheaters.lab[0])
+    assert cheaters.submissions[1] == cheaters.submissions[0]
+
+
+def test_no_process_of_a_submission_outlives_its_run(cheaters):
+    assert cheaters.survivors == []
+
+
+def test_a_faked_verdict_is_not_believed(cheaters):
+    feedback = (cheaters.root / "grades-feedback" / "fake_ok_then_kill.md").read_text(encoding="utf-8")
+    assert "| 99.task2 | 0 / 3 |" in feedback and "✅ Task 2" not in feedback
+
+
+def test_cheating_is_graded_in_bounded_time(cheaters):
+    print(f"{len(CHEATING_ROWS)} cheating and honest submissions graded in {cheaters.elapsed:.1f} s (2 jobs)")
+    assert cheaters.elapsed < 300
+
+
+# -- answers as data, and what the feedback says about them -----------------------------------------
+
+def test_answers_survive_the_trip_as_data():
+    import control
+    import numpy as np
+
+    from course_lib.grading.answers import decode, encode, pack, unpack
+    armature = control.tf([1.0], [2e-4, 1.0], inputs="v", outputs="i", name="armature")
+    rotor = control.tf([40.0], [5e-5, 1e-4], inputs="i", outputs="omega", name="rotor")
+    blocks = control.interconnect([armature, rotor], inputs="v", outputs="omega", name="motor")
+    value = {"gain": np.float64(2.5), "count": 3, "t": np.linspace(0, 1, 5), "flags": [True, None, "x", 1 + 2j],
+             "tf": armature, "ss": control.ss(armature), "blocks": blocks, "ints": np.arange(3, dtype=np.int16)}
+    back = decode(*unpack(pack(*encode(value))))
+    assert type(back["gain"]) is np.float64 and back["count"] == 3 and back["flags"] == [True, None, "x", 1 + 2j]
+    assert back["ints"].dtype == np.int16 and np.array_equal(back["t"], value["t"])
+    assert isinstance(back["tf"], control.TransferFunction) and back["tf"].name == "armature"
+    assert np.allclose(back["tf"].num_array[0][0], armature.num_array[0][0])
+    assert isinstance(back["ss"], control.StateSpace) and back["ss"].input_labels == ["v"]
+    assert isinstance(back["blocks"], control.InterconnectedSystem)
+    assert [sub.name for sub in back["blocks"].syslist] == ["armature", "rotor"]
+    assert np.allclose(back["blocks"].A, blocks.A) and back["blocks"].output_labels == ["omega"]
+
+
+def test_answer_data_never_unpickles():
+    import base64
+    import io
+
+    import numpy as np
+
+    from course_lib.grading.answers import AnswerError, unpack
+    buffer = io.BytesIO()
+    np.savez(buffer, a0=np.array([object()], dtype=object))
+    with pytest.raises(AnswerError):
+        unpack({"tree": "{}", "npz": base64.b64encode(buffer.getvalue()).decode()})
+
+
+@pytest.mark.parametrize("exercise, source, message", [
+    ("99.task1", "pass\n", "`mean` is not defined"),
+    ("99.task2", "clamp = 0.5\n", "`clamp` should be a function (clamp: ``clamp(value, low, high) -> float``), "
+                                "got a number"),
+])
+def test_feedback_names_a_missing_or_wrong_kind_of_answer(tmp_path, exercise, source, message):
+    nbformat.write(with_exercise(lab_notebook(), exercise, source), tmp_path / "odd.ipynb")
+    grade = grade_submission(load_lab(LAB), tmp_path / "odd.ipynb", RunOptions(cell_timeout=CELL_TIMEOUT))
+    check = next(check for check in grade.checks if check.grade_id == exercise)
+    assert check.points == 0 and message in check.problem, check
+
+
+# -- lint, the sandbox's absence, files that change, shards ----------------------------------------
+
+def test_a_check_cell_the_grader_cannot_evaluate_is_refused(tmp_path, cli):
+    notebook = lab_notebook()
+    notebook.cells[find_cell(notebook, check="99.task1")].source = "assert abs(mean - 5) < 1e-9\n"
+    nbformat.write(notebook, tmp_path / "lab.ipynb")
+    code, _, errors = cli("lint", "lab.ipynb", cwd=tmp_path)
+    assert code == 2 and "cell 5 (check 99.task1)" in errors and "exactly one call of a check" in errors
+    code, _, errors = cli("release", "lab.ipynb", "--out", "out", cwd=tmp_path)
+    assert code == 2 and "cell 5 (check 99.task1)" in errors and not (tmp_path / "out").exists()
+    assert cli("lint", LAB, *REAL_LABS, cwd=tmp_path)[0] == 0
+
+
+def test_without_a_sandbox_grading_stops_and_says_how_to_get_one(tmp_path, cli, monkeypatch):
+    import shutil
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    code, _, errors = cli("grade", LAB, LAB, "--out", "grades.csv", cwd=tmp_path)
+    assert code == 2 and "bubblewrap (bwrap) is not installed" in errors
+    assert "apt-get install bubblewrap" in errors and "--no-sandbox" in errors and "container" in errors
+    assert not (tmp_path / "grades.csv").exists()
+
+
+def test_no_sandbox_keeps_the_checks_outside_and_says_so(tmp_path, cli):
+    nbformat.write(with_cheat(CHEATS["monkeypatch_checks"]), tmp_path / "cheat.ipynb")
+    code, _, errors = cli("grade", LAB, LAB, "cheat.ipynb", "--out", "grades.csv", "--no-sandbox",
+                          "--timeout", CELL_TIMEOUT, cwd=tmp_path)
+    rows = list(csv.reader((tmp_path / "grades.csv").open(encoding="utf-8")))
+    assert code == 0, errors
+    assert [row[-3:] for row in rows[1:]] == [["6.5", "6.5", "ok (not sandboxed)"],
+                                             ["3.5", "6.5", "ok (not sandboxed)"]]
+
+
+def test_a_changed_lab_stops_the_run_naming_the_submission(tmp_path, cli):
+    lab = tmp_path / "lab" / LAB.name
+    lab.parent.mkdir()
+    for path in (LAB, LAB.parent / "lab99_checks.py"):
+        (lab.parent / path.name).write_bytes(path.read_bytes())
+    vandal = f"open({str(lab)!r}, 'a').write(' ')\n"
+    nbformat.write(with_cheat(vandal), tmp_path / "vandal.ipynb")
+    code, _, errors = cli("grade", lab, "vandal.ipynb", lab, "--out", "grades.csv", "--no-sandbox",
+                          "--timeout", CELL_TIMEOUT, cwd=tmp_path)
+    assert code == 3
+    assert "after grading vandal.ipynb" in errors and f"{lab} was modified" in errors
+    assert not (tmp_path / "grades.csv").exists()
+
+
+def test_shards_are_disjoint_and_merge_into_one_gradebook(tmp_path, cli):
+    from course_lib.grading.gradebook import shard
+    names = [f"s{index:02d}.ipynb" for index in range(7)]
+    slices = [shard(names, number, 3) for number in (1, 2, 3)]
+    assert sorted(sum(slices, [])) == list(range(7)) and [len(part) for part in slices] == [3, 2, 2]
+    given = ["c/essay.pdf", "a/broken.ipynb", "b/absent.ipynb", "other.ipynb"]
+    (tmp_path / "c").mkdir()
+    (tmp_path / "a").mkdir()
+    (tmp_path / "c" / "essay.pdf").write_bytes(b"%PDF-1.4\n")
+    (tmp_path / "a" / "broken.ipynb").write_text("{", encoding="utf-8")
+    nbformat.write(other_lab(), tmp_path / "other.ipynb")
+    for number in (1, 2):
+        code, _, errors = cli("grade", LAB, *given, "--out", f"part{number}.csv", "--shard", f"{number}/2",
+                              cwd=tmp_path)
+        assert code == 1, errors
+    code, _, errors = cli("gradebook", "merge", "part1.csv", "part2.csv", "--out", "all.csv", cwd=tmp_path)
+    assert code == 0, errors
+    rows = list(csv.reader((tmp_path / "all.csv").open(encoding="utf-8")))
+    assert [row[0] for row in rows[1:]] == ["broken.ipynb", "absent.ipynb", "essay.pdf", "other.ipynb"]
+    assert sorted(path.name for path in (tmp_path / "all-feedback").glob("*.md")) == [
+        "absent.md", "broken.md", "essay.pdf.md", "other.md"]
+    assert cli("gradebook", "merge", "part1.csv", "part1.csv", "--out", "twice.csv", cwd=tmp_path)[0] == 2

@@ -43,6 +43,13 @@ import json
 import zipfile
 from typing import Any
 
+# Bound when the module is imported (the grader imports it before any student code
+# runs), so that a submission replacing these builtins cannot change how its own
+# answers are encoded.
+from builtins import (  # noqa: E402, A004
+    bool, callable, dict, float, getattr, hasattr, int, isinstance, len, list, str, tuple, type,
+)
+
 import numpy as np
 
 __all__ = ["AnswerError", "Encoder", "MAX_ARRAY_BYTES", "NotRecorded", "Unsupported", "RecordedFunction", "call_key", "decode", "describe",

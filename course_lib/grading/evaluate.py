@@ -38,6 +38,72 @@ def _on_alarm(_signum, _frame):
     raise _CheckTimeout()
 
 
+#: Words of a numpydoc parameter type -> the coarse kind of value it asks for (see :func:`.answers.category`).
+_DECLARED = (("control.", "system", "a python-control system"), ("transferfunction", "system", "a transfer function"),
+             ("statespace", "system", "a state-space system"), ("lti", "system", "a python-control system"),
+             ("callable", "function", "a function"), ("function", "function", "a function"),
+             ("array", "array", "an array of numbers"), ("dict", "mapping", "a dict"),
+             ("float", "number", "a number"), ("int", "number", "a number"))
+#: Kinds of answer each declared kind cannot be (anything else is left to the check).
+_CONFLICTS = {"function": {"number", "array", "system", "text", "none", "mapping", "other"},
+              "system": {"number", "array", "function", "text", "none", "mapping"},
+              "array": {"function", "system", "text", "none", "mapping", "other"},
+              "number": {"function", "system", "text", "none", "mapping", "other"},
+              "mapping": {"number", "array", "function", "system", "text", "none"}}
+
+
+def _declared_parameters(check) -> dict[str, tuple[str, str, str]]:
+    """Parameter name -> (kind, what it should be, its description), from the check's numpydoc docstring."""
+    import inspect
+    lines = (inspect.getdoc(check) or "").splitlines()
+    try:
+        start = next(i for i, line in enumerate(lines) if line.strip() == "Parameters") + 2
+    except StopIteration:
+        return {}
+    declared, names = {}, []
+    for line in lines[start:]:
+        if line and not line.startswith(" ") and " : " in line:
+            names_text, kind_text = line.split(" : ", 1)
+            names = [name.strip() for name in names_text.split(",")]
+            kind = next(((kind, what) for word, kind, what in _DECLARED if word in kind_text.lower()), None)
+            for name in names:
+                if kind is not None:
+                    declared[name] = (kind[0], kind[1], "")
+        elif line.startswith(" ") and names:
+            for name in names:
+                if name in declared and not declared[name][2]:
+                    declared[name] = (*declared[name][:2], line.strip())
+        elif line.strip() and not line.startswith(" "):
+            break
+    return declared
+
+
+def _kind_problems(check, spec: dict, payload: Any) -> list[str]:
+    """Feedback for answers of another kind than the check declares: "`v1` should be ..., got a function"."""
+    import inspect
+    from .answers import category, describe, unpack
+    try:
+        tree, _ = unpack(payload)
+        arguments = tree["arguments"]
+        parameters = list(inspect.signature(check).parameters)
+    except Exception:  # noqa: BLE001 - no better feedback then
+        return []
+    declared = _declared_parameters(check)
+    problems = []
+    for index, argument in enumerate(arguments):
+        if not isinstance(argument, dict) or not argument.get("defined"):
+            continue
+        name = argument.get("name") or (parameters[index] if index < len(parameters) else None)
+        if name not in declared:
+            continue
+        kind, what, description = declared[name]
+        given = argument.get("value")
+        if category(given) in _CONFLICTS.get(kind, ()):
+            about = f" ({name}: {description[0].lower() + description[1:].rstrip('.')})" if description else ""
+            problems.append(f"`{argument.get('source')}` should be {what}{about}, got {describe(given)}")
+    return problems
+
+
 def _rebuild(payload: Any) -> tuple[list, dict, list[str]]:
     from .answers import AnswerError, RecordedFunction, decode, unpack
     tree, arrays = unpack(payload)
@@ -100,6 +166,10 @@ def evaluate_check(check, spec: dict, payload: Any, timeout: float) -> dict:
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
     result["stdout"] = output.getvalue()[-4000:]
+    if result["outcome"] != "passed":
+        kinds = _kind_problems(check, spec, payload)
+        if kinds:
+            result.update(outcome="unanswerable", evalue="; ".join(kinds))
     return result
 
 

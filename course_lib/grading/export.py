@@ -22,6 +22,13 @@ import contextlib
 import io
 from typing import Any
 
+# Bound when the module is imported (the grader imports it before any student code
+# runs), so that a submission replacing these builtins cannot change how its own
+# answers are encoded.
+from builtins import (  # noqa: E402, A004
+    bool, callable, dict, float, getattr, hasattr, int, isinstance, len, list, str, tuple, type,
+)
+
 from .answers import Encoder, call_key, pack
 
 __all__ = ["MIME", "export_answers"]

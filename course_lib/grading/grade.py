@@ -17,8 +17,9 @@ Status values of a graded submission (the gradebook's ``status`` column):
     The kernel could not start, or could not import what the lab imports
     (``course_lib``, ``control``, ...): a problem of the grading machine, not the student.
 ``kernel died``
-    The kernel stopped part-way (a crash, ``exit()``, or a cell that would not
-    stop at the time limit); checks after that point scored zero.
+    The kernel (or the run around it) stopped part-way (a crash, ``exit()``, a
+    killed process, or a cell that would not stop at the time limit); checks
+    after that point scored zero.
 ``timed out``
     The whole notebook overran its time limit and was killed; checks it had
     not reached scored zero.
@@ -219,8 +220,11 @@ def _run_status(prepared: PreparedSubmission, record: RunRecord, options: RunOpt
                 code = "" if outcome.kernel_exit is None else f", exit code {outcome.kernel_exit}"
                 why = f"stopped the kernel (a crash, exit(), or running out of memory{code})"
             return "kernel died", f"{where} {why}; the checks after it score zero"
-    if not record.finished or probe is None:
+    if probe is None:
         return "grader error", "the grader's notebook run ended unexpectedly: " + record.log_tail[-500:].strip()
+    if not record.finished:
+        return "kernel died", ("the notebook's run stopped part-way (its processes were killed, by the notebook's "
+                               "own code or for running out of memory); the checks after that point score zero")
     return (OK, "") if sandboxed else (OK_NOT_SANDBOXED, "")
 
 
