@@ -2,10 +2,13 @@
 
 The planted submissions are made in a temporary folder from the small fixture
 lab ``tests/fixtures/grading/99_grading_fixture.ipynb`` (three exercises worth
-2, 3 and 1.5 points; regenerate it from its ``.py`` source with
+2, 3 and 1.5 points, whose checks are in ``lab99_checks.py`` next to it;
+regenerate it from its ``.py`` source with
 ``python tools/execute_labs.py tests/fixtures/grading/99_grading_fixture.py``).
 One run of ``course-lab grade`` grades them all; most tests below read its
-gradebook and feedback. Tests in classes are independent of it, so pytest-xdist
+gradebook and feedback. A second run grades submissions that try to fool the
+grader, with honest ones after them. Both run in the bubblewrap sandbox, which
+these tests require (they fail saying so where it cannot work). Tests in classes are independent of it, so pytest-xdist
 (``--dist loadscope``) can run them on the other worker meanwhile.
 """
 
