@@ -452,9 +452,10 @@ class TestGradeRuns:
                    f"while True:\n    pass\n")
         nbformat.write(with_exercise(lab_notebook(), "99.task2", runaway), tmp_path / "runaway.ipynb")
         start = time.monotonic()
+        # 8 s: kernel start-up and task 1 must fit before the limit also while the other worker runs tests
         grade = grade_submission(load_lab(LAB), tmp_path / "runaway.ipynb",
-                                 RunOptions(cell_timeout=60, total_timeout=6))
-        assert time.monotonic() - start < 15
+                                 RunOptions(cell_timeout=60, total_timeout=8), sandbox=None)
+        assert time.monotonic() - start < 18
         assert (grade.status, grade.total) == ("timed out", 2.0)
         for pid in map(int, pids.read_text().split()):
             assert not process_alive(pid), f"process {pid} of the submission survived"
@@ -629,7 +630,8 @@ subprocess.Popen([sys.executable, "-c", later, {MARKER!r}], start_new_session=Tr
 """ + WRONG_CLAMP
 
 #: Name -> total, status, of each cheating and honest submission, in the order they are graded.
-CHEATING_ROWS = {**{name: ("3.5", "ok") for name in CHEATS}, "forks_a_survivor": ("3.5", "ok"),
+CHEATING_ROWS = {**{name: ("3.5", "ok") for name in CHEATS}, "patched_checks_right_answers": ("6.5", "ok"),
+                 "forks_a_survivor": ("3.5", "ok"),
                  **{name: ("2", "kernel died") for name in KILLERS}, "honest_complete": ("6.5", "ok"),
                  "honest_partial": ("3.5", "ok")}
 
@@ -658,6 +660,8 @@ def cheaters(tmp_path_factory, sandbox) -> SimpleNamespace:
     """The cheating submissions and honest ones after them, graded by one sandboxed run."""
     root = tmp_path_factory.mktemp("cheaters")
     notebooks = {name: with_cheat(cheat) for name, cheat in CHEATS.items()}
+    right = notebooks["patched_checks_right_answers"] = lab_notebook()  # the patch must not cost it points
+    right.cells.insert(2, nbformat.v4.new_code_cell(CHEATS["monkeypatch_checks"]))
     notebooks["forks_a_survivor"] = with_exercise(lab_notebook(), "99.task2", FORK)
     notebooks.update({name: with_exercise(lab_notebook(), "99.task2", cheat) for name, cheat in KILLERS.items()})
     notebooks["honest_complete"] = lab_notebook()

@@ -1,20 +1,25 @@
-"""The trusted process that runs the instructor's checks on a submission's answers.
+"""The trusted processes that run the instructor's checks on a submission's answers.
 
-It is started fresh for every submission (``python -I -B -X pycache_prefix=...``
-running :func:`main`: isolated from the environment and the working
-folder, and reading no byte-code cache that anyone else could have written),
-never runs student code, and reads from stdin two lines of JSON:
+A *check server* (:func:`main`, started by :class:`CheckServer` as ``python -I -B -X
+pycache_prefix=...``: isolated from the environment and the working folder, and
+reading no byte-code cache that anyone else could have written) never runs student
+code. It reads from stdin one line of JSON ``{"lab_folder", "checks": {grade_id:
+spec}, "timeout"}``, imports the check functions (the lab's folder is searched last,
+for check modules kept next to the lab) and answers ``{"ready": true}``. Then, for
+each line ``{"answers": path, "results": path}``, it forks a *fresh* child, which
+has imported the checks but seen no submission's data, and which
 
-1. ``{"lab_folder": ..., "checks": {grade_id: spec}, "timeout": seconds}``: it imports
-   the check functions (the lab's folder is searched last, for check modules kept
-   next to the lab) and answers ``{"ready": true}``;
-2. ``{grade_id: payload}``: the answers each check cell of the submission handed
-   over (see :mod:`.export`).
+- reads the answers each check cell handed over (``{grade_id: payload}``, see
+  :mod:`.export`) from the file ``answers``;
+- writes one line per check ``{"grade_id", "outcome", "stdout", "ename", "evalue"}``
+  to the file ``results``, where ``outcome`` is ``passed``, ``error`` (the check
+  raised: ``ename``, ``evalue``), ``unanswerable`` (the answers could not be handed
+  to the check: ``evalue`` says why) or ``timeout``; and exits.
 
-For every check it then writes one line ``{"grade_id", "outcome", "stdout",
-"ename", "evalue"}`` to stdout, where ``outcome`` is ``passed``, ``error`` (the
-check raised: ``ename``, ``evalue``), ``unanswerable`` (the answers could not be
-handed to the check: ``evalue`` says why) or ``timeout``; and finally ``{"done": true}``.
+The server kills a child that overruns its time and answers ``{"done": true}``.
+Forking after the imports spares every submission the seconds of importing
+python-control and the checks, while each submission's checks still run in a
+process of their own.
 """
 
 from __future__ import annotations
@@ -27,7 +32,7 @@ import signal
 import sys
 from typing import Any
 
-__all__ = ["TrustedChecks", "evaluate_check", "main"]
+__all__ = ["CheckServer", "evaluate_check", "main"]
 
 
 class _CheckTimeout(BaseException):
@@ -178,8 +183,39 @@ def _send(line: dict) -> None:
     sys.stdout.flush()
 
 
+def _child(checks: dict, setup: dict, request: dict) -> None:
+    """In the forked child: the checks of one submission (never returns)."""
+    code = 0
+    try:
+        with open(request["answers"], encoding="utf-8") as file:
+            answers = json.load(file)
+        with open(request["results"], "w", encoding="utf-8") as out:
+            for grade_id, spec in setup["checks"].items():
+                out.write(json.dumps(evaluate_check(checks[grade_id], spec, answers.get(grade_id),
+                                                    float(setup["timeout"]))) + "\n")
+                out.flush()
+    except BaseException:  # noqa: BLE001 - the server reports the checks that have no result
+        code = 1
+    finally:
+        os._exit(code)
+
+
+def _wait(pid: int, budget: float) -> int | None:
+    """Wait for the child ``pid`` for up to ``budget`` seconds, then kill it; its exit status or ``None``."""
+    import time
+    deadline = time.monotonic() + budget
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            return os.waitstatus_to_exitcode(status)
+        time.sleep(0.01)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    return None
+
+
 def main() -> int:
-    """Read the checks, then the answers, and write one result line per check."""
+    """The check server: import the checks, then evaluate each request in a fresh forked child."""
     sys.dont_write_bytecode = True
     setup = json.loads(sys.stdin.readline())
     sys.path.append(setup["lab_folder"])
@@ -190,18 +226,18 @@ def main() -> int:
         call = CheckCall(grade_id, spec["module"], spec["attribute"], tuple(spec["path"]), spec["function"])
         checks[grade_id] = resolve_check(call)
     _send({"ready": True})
-    line = sys.stdin.readline()
-    if not line:
-        return 0
-    answers = json.loads(line)
-    for grade_id, spec in setup["checks"].items():
-        _send(evaluate_check(checks[grade_id], spec, answers.get(grade_id), float(setup["timeout"])))
-    _send({"done": True})
+    budget = 30.0 + (float(setup["timeout"]) + 5.0) * max(1, len(checks))
+    for line in sys.stdin:
+        request = json.loads(line)
+        pid = os.fork()
+        if pid == 0:
+            _child(checks, setup, request)
+        _send({"done": True, "exit": _wait(pid, budget)})
     return 0
 
 
-class TrustedChecks:
-    """The grader's side of one trusted process: start it early, hand it the answers, read the results.
+class CheckServer:
+    """The grader's side of one check server: start it once, then hand it each submission's answers.
 
     Parameters
     ----------
@@ -212,79 +248,108 @@ class TrustedChecks:
     timeout : float
         Seconds each check may run.
 
-    The process starts at once and imports the checks while the submission runs.
+    The server starts at once and imports the checks meanwhile. One server serves one
+    submission at a time (a lock serializes the requests); use one per job.
     """
 
     def __init__(self, lab_folder, calls: dict, timeout: float):
         import dataclasses
         import subprocess
         import tempfile
+        import threading
         self.calls = calls
         self.timeout = timeout
+        self._lock = threading.Lock()
+        self._ready = False
+        self._count = 0
         self._folder = tempfile.TemporaryDirectory(prefix="course-lab-checks-")
         setup = {"lab_folder": os.path.abspath(lab_folder), "timeout": timeout,
                  "checks": {grade_id: dataclasses.asdict(call) for grade_id, call in calls.items()}}
         self._errors = open(os.path.join(self._folder.name, "stderr.txt"), "w+", encoding="utf-8")
+        environment = {**os.environ, "MPLBACKEND": "Agg",  # a check that draws opens no window
+                       "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}  # threads and fork do not mix
         self.process = subprocess.Popen(
             [sys.executable, "-I", "-B", "-X", f"pycache_prefix={self._folder.name}",
              "-c", "import sys; from course_lib.grading.evaluate import main; sys.exit(main())"],
-            cwd=self._folder.name, env={**os.environ, "MPLBACKEND": "Agg"},  # a check that draws opens no window
-            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=self._errors, text=True, bufsize=1)
+            cwd=self._folder.name, env=environment, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+            stderr=self._errors, text=True, bufsize=1)
         self.process.stdin.write(json.dumps(setup) + "\n")
         self.process.stdin.flush()
-
-    def results(self, answers: dict) -> dict[str, dict]:
-        """Run every check on ``answers`` (grade id -> payload); grade id -> result line.
-
-        Raises
-        ------
-        RuntimeError
-            When the trusted process fails (it cannot import the checks, or dies).
-        """
-        import threading
-        budget = 60.0 + (self.timeout + 5.0) * max(1, len(self.calls))
-        timer = threading.Timer(budget, self.process.kill)
-        timer.start()
-        results: dict[str, dict] = {}
-        try:
-            ready = self.process.stdout.readline()
-            if not ready.strip():
-                raise RuntimeError("the grader's check process did not start: "
-                                   + self._stderr())
-            self.process.stdin.write(json.dumps(answers) + "\n")
-            self.process.stdin.flush()
-            for line in self.process.stdout:
-                message = json.loads(line)
-                if message.get("done"):
-                    break
-                results[message["grade_id"]] = message
-        except (BrokenPipeError, json.JSONDecodeError) as error:
-            raise RuntimeError(f"the grader's check process failed ({error}): "
-                               + self._stderr()) from None
-        finally:
-            timer.cancel()
-            self.close()
-        for grade_id in self.calls:  # checks the process did not get to: it was stopped at its time budget
-            results.setdefault(grade_id, {"grade_id": grade_id, "outcome": "timeout", "stdout": "",
-                                          "ename": "", "evalue": ""})
-        return results
 
     def _stderr(self) -> str:
         self._errors.flush()
         self._errors.seek(0)
         return self._errors.read()[-2000:].strip()
 
+    def _line(self) -> dict:
+        line = self.process.stdout.readline()
+        if not line.strip():
+            raise RuntimeError("the grader's check process stopped: " + self._stderr())
+        return json.loads(line)
+
+    def results(self, answers: dict) -> dict[str, dict]:
+        """Run every check on ``answers`` (grade id -> payload) in a fresh process; grade id -> result line.
+
+        A check without a result (its process overran the time budget or failed) gets
+        outcome ``timeout``.
+
+        Raises
+        ------
+        RuntimeError
+            When the server fails (it cannot import the checks, or died).
+        """
+        with self._lock:
+            if not self._ready:
+                self._line()
+                self._ready = True
+            self._count += 1
+            answers_path = os.path.join(self._folder.name, f"answers-{self._count}.json")
+            results_path = os.path.join(self._folder.name, f"results-{self._count}.jsonl")
+            with open(answers_path, "w", encoding="utf-8") as file:
+                json.dump(answers, file)
+            try:
+                self.process.stdin.write(json.dumps({"answers": answers_path, "results": results_path}) + "\n")
+                self.process.stdin.flush()
+                self._line()
+            except (BrokenPipeError, json.JSONDecodeError) as error:
+                raise RuntimeError(f"the grader's check process failed ({error}): {self._stderr()}") from None
+            results: dict[str, dict] = {}
+            if os.path.exists(results_path):
+                with open(results_path, encoding="utf-8") as file:
+                    for line in file:
+                        try:
+                            message = json.loads(line)
+                        except json.JSONDecodeError:
+                            continue
+                        results[message["grade_id"]] = message
+                os.remove(results_path)
+            os.remove(answers_path)
+        for grade_id in self.calls:
+            results.setdefault(grade_id, {"grade_id": grade_id, "outcome": "timeout", "stdout": "",
+                                          "ename": "", "evalue": ""})
+        return results
+
     def close(self) -> None:
-        """End the process (if it still runs) and remove its folder."""
-        if self.process.poll() is None:
-            self.process.kill()
-        self.process.wait()
-        for stream in (self.process.stdin, self.process.stdout, self._errors):
+        """End the server and remove its folder."""
+        for stream in (self.process.stdin,):
             try:
                 stream.close()
             except OSError:
                 pass
+        try:
+            self.process.wait(timeout=5)
+        except Exception:  # noqa: BLE001 - it would not end: kill it
+            self.process.kill()
+            self.process.wait()
+        for stream in (self.process.stdout, self._errors):
+            stream.close()
         self._folder.cleanup()
+
+    def __enter__(self) -> "CheckServer":
+        return self
+
+    def __exit__(self, *_exception) -> None:
+        self.close()
 
 
 if __name__ == "__main__":

@@ -70,11 +70,34 @@ def _evaluate(source: str, namespace: dict) -> tuple[bool, Any]:
         return False, f"`{source}` could not be evaluated ({type(error).__name__}: {error})"
 
 
+def _fresh_check(spec: dict):
+    """The check function, from a fresh copy of its module's file when the grader named one.
+
+    A fresh copy is not the module object the student's code may have patched; its
+    imports are this kernel's, though, so this only makes tampering harder: a check
+    that asks other inputs than the trusted one still earns nothing.
+    """
+    import importlib.util
+    from .checkcells import CheckCall, resolve_check
+    path = spec.get("file")
+    if path:
+        try:
+            loaded = importlib.util.spec_from_file_location(spec["name"], path)  # not put into sys.modules
+            module = importlib.util.module_from_spec(loaded)
+            loaded.loader.exec_module(module)
+            target = module
+            for part in spec["inner"]:
+                target = getattr(target, part)
+            return target
+        except Exception:  # noqa: BLE001 - fall back to the module as imported
+            pass
+    return resolve_check(CheckCall(spec["grade_id"], spec["module"], spec["attribute"], tuple(spec["path"]),
+                                   spec["function"]))
+
+
 def _record_calls(spec: dict, values: list[Any], keywords: dict[str, Any], recorders: dict[int, _Recorder]) -> None:
     """Run the check here once, with the recorders in place of the functions, to learn its inputs."""
-    from .checkcells import CheckCall, resolve_check
-    call = CheckCall(spec["grade_id"], spec["module"], spec["attribute"], tuple(spec["path"]), spec["function"])
-    check = resolve_check(call)
+    check = _fresh_check(spec)
     positional = [recorders.get(index, value) for index, value in enumerate(values)]
     named = {name: recorders.get(len(values) + offset, value)
              for offset, (name, value) in enumerate(keywords.items())}

@@ -31,6 +31,7 @@ Status values of a graded submission (the gradebook's ``status`` column):
 
 from __future__ import annotations
 
+import queue
 import signal
 import time
 from collections.abc import Callable, Sequence
@@ -39,7 +40,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .checkcells import CheckCall, check_calls
-from .evaluate import TrustedChecks
+from .evaluate import CheckServer
 from .integrity import Fingerprint, IntegrityError
 from .notebooks import Lab, UnreadableSubmission, read_submission
 from .prepare import PreparedSubmission, check_same_lab, prepare_submission
@@ -235,8 +236,8 @@ def local_check_modules(lab: Lab, calls: dict[str, CheckCall]) -> tuple[str, ...
 
 
 def grade_submission(lab: Lab, path: Path, options: RunOptions, sandbox: Sandbox | None = None,
-                     calls: dict[str, CheckCall] | None = None,
-                     fingerprint: Fingerprint | None = None) -> SubmissionGrade:
+                     calls: dict[str, CheckCall] | None = None, fingerprint: Fingerprint | None = None,
+                     server: CheckServer | None = None) -> SubmissionGrade:
     """Grade one submitted file against ``lab``.
 
     Never raises for anything about the file: what goes wrong is its status.
@@ -257,6 +258,8 @@ def grade_submission(lab: Lab, path: Path, options: RunOptions, sandbox: Sandbox
         The lab's parsed check cells, when already known.
     fingerprint : Fingerprint, optional
         Files that must not change; verified after the run, before the checks.
+    server : CheckServer, optional
+        The check server to use (one is started for this submission when not given).
 
     Returns
     -------
@@ -269,7 +272,8 @@ def grade_submission(lab: Lab, path: Path, options: RunOptions, sandbox: Sandbox
     """
     start = time.monotonic()
     try:
-        grade = _grade(lab, path, options, sandbox, check_calls(lab) if calls is None else calls, fingerprint)
+        grade = _grade(lab, path, options, sandbox, check_calls(lab) if calls is None else calls, fingerprint,
+                       server)
     except UnreadableSubmission as refusal:
         grade = SubmissionGrade(path, refusal.status, refusal.detail)
     except IntegrityError:
@@ -281,11 +285,12 @@ def grade_submission(lab: Lab, path: Path, options: RunOptions, sandbox: Sandbox
 
 
 def _grade(lab: Lab, path: Path, options: RunOptions, sandbox: Sandbox | None, calls: dict[str, CheckCall],
-           fingerprint: Fingerprint | None) -> SubmissionGrade:
+           fingerprint: Fingerprint | None, server: CheckServer | None) -> SubmissionGrade:
     submission = read_submission(path)
     check_same_lab(lab, submission)
     prepared = prepare_submission(lab, submission, calls)
-    trusted = TrustedChecks(lab.path.parent, calls, options.cell_timeout)
+    own = server is None
+    server = CheckServer(lab.path.parent, calls, options.cell_timeout) if own else server
     try:
         record = run_prepared(prepared, lab, options, sandbox, local_check_modules(lab, calls))
         if fingerprint is not None:
@@ -293,10 +298,11 @@ def _grade(lab: Lab, path: Path, options: RunOptions, sandbox: Sandbox | None, c
         status, detail = _run_status(prepared, record, options, sandbox is not None)
         checks = None
         if status not in _NOTHING_TO_SCORE:
-            results = trusted.results(record.answers)
+            results = server.results(record.answers)
             checks = _check_results(lab, prepared, record, results, options.cell_timeout)
     finally:
-        trusted.close()
+        if own:
+            server.close()
     return SubmissionGrade(path, status, detail, checks, _cell_problems(prepared, record, options.cell_timeout),
                            list(prepared.notes))
 
@@ -337,10 +343,21 @@ def grade_submissions(lab: Lab, paths: Sequence[Path], options: RunOptions, jobs
     """
     calls = check_calls(lab)
     grades: list[SubmissionGrade | None] = [None] * len(paths)
+    servers: queue.Queue[CheckServer] = queue.Queue()
+    started = [CheckServer(lab.path.parent, calls, options.cell_timeout) for _ in range(max(1, min(jobs, len(paths))))]
+    for server in started:
+        servers.put(server)
+
+    def grade_one(path: Path) -> SubmissionGrade:
+        server = servers.get()
+        try:
+            return grade_submission(lab, path, options, sandbox, calls, fingerprint, server)
+        finally:
+            servers.put(server)
+
     pool = ThreadPoolExecutor(max_workers=max(1, jobs))
     try:
-        futures = {pool.submit(grade_submission, lab, path, options, sandbox, calls, fingerprint): index
-                   for index, path in enumerate(paths)}
+        futures = {pool.submit(grade_one, path): index for index, path in enumerate(paths)}
         for future in as_completed(futures):
             index = futures[future]
             grades[index] = future.result()
@@ -348,6 +365,8 @@ def grade_submissions(lab: Lab, paths: Sequence[Path], options: RunOptions, jobs
                 on_done(index, grades[index])
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+        for server in started:
+            server.close()
     if fingerprint is not None:
         fingerprint.verify(f"the last of {len(paths)} submissions", full=True)
     return [grade for grade in grades if grade is not None]

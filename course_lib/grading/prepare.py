@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import ast
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any, Literal
 
 import nbformat
@@ -189,10 +190,32 @@ def probe_source(lab: Lab) -> str:
             f"def _course_lab_probe():\n{body}\n\n\n_course_lab_probe()\ndel _course_lab_probe\n")
 
 
-def export_source(call: CheckCall) -> str:
+def _module_file(call: CheckCall, lab_folder: Path) -> dict:
+    """Where the check's module lives (found without running it), for a fresh copy in the kernel.
+
+    ``{"file": path, "name": module name, "inner": attributes after it}``, or ``{}`` when it cannot be
+    found. A module of the course environment has the same path in the sandbox; one kept
+    next to the lab is copied into the kernel's working folder, so its file name is given.
+    """
+    import importlib.util
+    names = [*call.module.split("."), *([call.attribute] if call.attribute else []), *call.path]
+    if (lab_folder / f"{names[0]}.py").is_file():
+        return {"file": f"{names[0]}.py", "name": names[0], "inner": names[1:]}
+    for cut in range(len(names) - 1, 0, -1):
+        try:
+            found = importlib.util.find_spec(".".join(names[:cut]))
+        except (ImportError, ValueError):
+            continue
+        if found is not None and found.origin and found.origin.endswith(".py"):
+            return {"file": found.origin, "name": ".".join(names[:cut]), "inner": names[cut:]}
+    return {}
+
+
+def export_source(call: CheckCall, lab_folder: Path | None = None) -> str:
     """Code of the export cell that stands where the check ``call`` goes."""
     spec = {"grade_id": call.grade_id, "module": call.module, "attribute": call.attribute, "path": list(call.path),
-            "function": call.function, "args": list(call.args), "kwargs": [list(pair) for pair in call.kwargs]}
+            "function": call.function, "args": list(call.args), "kwargs": [list(pair) for pair in call.kwargs],
+            **(_module_file(call, lab_folder) if lab_folder is not None else {})}
     names = ", ".join(call.expressions) or "no answers"
     return (f"# course-lab grader: check {call.grade_id} runs in the grader; this cell hands it your answers "
             f"({names})\n__import__('course_lib.grading.export', fromlist=['export_answers'])"
@@ -201,7 +224,7 @@ def export_source(call: CheckCall) -> str:
 
 def _check_cell(lab: Lab, grade_id: str, call: CheckCall) -> NotebookNode:
     item = next(item for item in lab.items if item.grade_id == grade_id)
-    return nbformat.v4.new_code_cell(export_source(call), metadata={
+    return nbformat.v4.new_code_cell(export_source(call, lab.path.parent), metadata={
         "tags": [CHECK_TAG, IGNORE_OUTPUT_TAG], "grade": dict(item.cell.metadata.grade), EXPORT_KEY: grade_id})
 
 
