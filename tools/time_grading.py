@@ -3,7 +3,8 @@
 Usage: python tools/time_grading.py [LAB.ipynb ...] [--repeat N] [--no-sandbox]
 
 Prints, per lab, the wall time of each graded submission (the whole pipeline of
-``course-lab grade`` for one file: prepare, run, checks, file checks) and the median.
+``course-lab grade`` for one file: prepare, run in the sandbox, checks) and the median.
+Like ``course-lab grade``, it starts the check server once per lab, not per submission.
 """
 
 from __future__ import annotations
@@ -31,6 +32,10 @@ def main(argv: list[str]) -> int:
         pass
     for path in map(Path, args.labs):
         lab = load_lab(path)
+        if "sandbox" in extra:
+            from course_lib.grading.checkcells import check_calls
+            from course_lib.grading.evaluate import CheckServer
+            extra["server"] = CheckServer(lab.path.parent, check_calls(lab), 60.0)
         with tempfile.TemporaryDirectory() as folder:
             release_labs([path], Path(folder))
             times = {"instructor": [], "release": []}
@@ -40,6 +45,8 @@ def main(argv: list[str]) -> int:
                     times[name].append(grade.seconds)
                     print(f"{path.name} {name}: {grade.seconds:.2f} s ({grade.total:g}/{lab.max_points:g} "
                           f"{grade.status})", flush=True)
+        if "server" in extra:
+            extra.pop("server").close()
         every = times["instructor"] + times["release"]
         print(f"{path.name}: median {statistics.median(every):.2f} s per submission "
               f"(instructor {statistics.median(times['instructor']):.2f} s, "
