@@ -754,6 +754,8 @@ def test_answer_data_never_unpickles():
     ("99.task1", "pass\n", "`mean` is not defined"),
     ("99.task2", "clamp = 0.5\n", "`clamp` should be a function (clamp: ``clamp(value, low, high) -> float``), "
                                 "got a number"),
+    ("99.task2", "import time\ndef clamp(value, low, high):\n    time.sleep(60)\n",
+     f"the check did not finish within {CELL_TIMEOUT} s in your notebook"),
 ])
 def test_feedback_names_a_missing_or_wrong_kind_of_answer(tmp_path, exercise, source, message):
     nbformat.write(with_exercise(lab_notebook(), exercise, source), tmp_path / "odd.ipynb")

@@ -3,19 +3,28 @@
 Usage: python tools/time_grading.py [LAB.ipynb ...] [--repeat N] [--no-sandbox]
 
 Prints, per lab, the wall time of each graded submission (the whole pipeline of
-``course-lab grade`` for one file: prepare, run in the sandbox, checks) and the median.
-Like ``course-lab grade``, it starts the check server once per lab, not per submission.
+``course-lab grade`` for one file: prepare, run in the sandbox, checks), the CPU time
+of the processes it started (less sensitive to other work on the machine) and the
+medians. Like ``course-lab grade``, it starts the check server once per lab, not per
+submission; its own CPU time (importing the checks once) is printed separately.
 """
 
 from __future__ import annotations
 
 import argparse
+import resource
 import statistics
 import sys
 import tempfile
 from pathlib import Path
 
 from course_lib.grading import RunOptions, grade_submission, load_lab, release_labs
+
+
+def children_cpu() -> float:
+    """CPU seconds (user and system) of the ended child processes so far."""
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def main(argv: list[str]) -> int:
@@ -39,16 +48,22 @@ def main(argv: list[str]) -> int:
         with tempfile.TemporaryDirectory() as folder:
             release_labs([path], Path(folder))
             times = {"instructor": [], "release": []}
+            cpu = []
             for _ in range(args.repeat):
                 for name, submission in (("instructor", path), ("release", Path(folder) / path.name)):
+                    before = children_cpu()
                     grade = grade_submission(lab, submission, RunOptions(cell_timeout=60), **extra)
+                    cpu.append(children_cpu() - before)
                     times[name].append(grade.seconds)
-                    print(f"{path.name} {name}: {grade.seconds:.2f} s ({grade.total:g}/{lab.max_points:g} "
-                          f"{grade.status})", flush=True)
+                    print(f"{path.name} {name}: {grade.seconds:.2f} s, CPU {cpu[-1]:.2f} s "
+                          f"({grade.total:g}/{lab.max_points:g} {grade.status})", flush=True)
         if "server" in extra:
+            before = children_cpu()
             extra.pop("server").close()
+            print(f"{path.name}: check server CPU {children_cpu() - before:.2f} s (once per lab and job)")
         every = times["instructor"] + times["release"]
-        print(f"{path.name}: median {statistics.median(every):.2f} s per submission "
+        print(f"{path.name}: median {statistics.median(every):.2f} s per submission, CPU "
+              f"{statistics.median(cpu):.2f} s "
               f"(instructor {statistics.median(times['instructor']):.2f} s, "
               f"release {statistics.median(times['release']):.2f} s)", flush=True)
     return 0

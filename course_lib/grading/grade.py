@@ -164,6 +164,9 @@ def _check_results(lab: Lab, prepared: PreparedSubmission, record: RunRecord, re
             problem = "not answered yet: the exercise cell still raises NotImplementedError."
         elif outcome.outcome == "kernel stopped":
             problem = "the check could not run to its end: the kernel had stopped."
+        elif outcome.outcome == "timeout":
+            problem = (f"the check did not finish within {cell_timeout:g} s in your notebook (it calls your "
+                       "function, or evaluates your answers there).")
         elif item.grade_id not in record.answers:
             why = f" ({outcome.ename}: {outcome.evalue})" if outcome.ename else ""
             problem = ("the grader could not collect the answers of this check from your notebook"

@@ -136,6 +136,9 @@ class Sandbox:
                 arguments += ["--symlink", os.readlink(path), str(path)]
             elif path.is_dir():
                 arguments += ["--ro-bind", str(path), str(path)]
+        fonts = Path("/var/cache/fontconfig")  # the system's font cache: figures draw without rebuilding it
+        if fonts.is_dir():
+            arguments += ["--ro-bind", str(fonts), str(fonts)]
         for folder in self.folders:
             if not folder.is_relative_to("/usr") and not folder.is_relative_to("/opt"):
                 arguments += ["--ro-bind", str(folder), str(folder)]
