@@ -9,7 +9,8 @@ nothing in it can run code when it is read:
 
 - ``None``, ``bool``, ``int``, ``float``, ``complex`` and ``str``;
 - numpy arrays and scalars of a numeric or boolean dtype (kept as arrays and
-  numpy scalars of the same dtype and shape);
+  numpy scalars of the same dtype and shape); other objects that ``numpy.asarray``
+  turns into such an array, as that array;
 - ``list``, ``tuple`` and ``dict`` of those (dict keys: str, int, float or bool);
 - python-control systems: a ``TransferFunction`` as its numerator and denominator
   coefficients, a ``StateSpace`` as its matrices, each with ``dt``, its name and
@@ -47,20 +48,19 @@ from typing import Any
 # runs), so that a submission replacing these builtins cannot change how its own
 # answers are encoded.
 from builtins import (  # noqa: E402, A004
-    bool, callable, dict, float, getattr, hasattr, int, isinstance, len, list, str, tuple, type,
+    all, bool, callable, complex, dict, float, getattr, hasattr, int, isinstance, len, list, map, str, tuple, type,
 )
 
 import numpy as np
 
-__all__ = ["AnswerError", "Encoder", "MAX_ARRAY_BYTES", "NotRecorded", "Unsupported", "RecordedFunction", "call_key", "decode", "describe",
-           "category", "encode", "encode_many", "pack", "unpack"]
+__all__ = ["AnswerError", "Encoder", "MAX_ARRAY_BYTES", "NotRecorded", "RecordedFunction", "Unsupported", "call_key",
+           "category", "decode", "describe", "encode", "encode_many", "pack", "unpack"]
 
 #: Largest total size of the arrays of one check's answers (bytes).
 MAX_ARRAY_BYTES = 64 * 2**20
 #: Deepest nesting of lists and dicts that is accepted.
 MAX_DEPTH = 32
 _NUMERIC_KINDS = "biufc"
-_SCALARS = (bool, int, float, complex, str, type(None))
 
 
 class AnswerError(ValueError):
@@ -136,6 +136,12 @@ def _encode(value: Any, arrays: _Arrays, depth: int = 0) -> dict:
         return {"type": "function", "name": str(getattr(value, "__name__", type(value).__name__))}
     if isinstance(value, (int, float, str)):  # subclasses of the plain types
         return _encode(_plain(value), arrays, depth)
+    try:  # other array-likes (array.array, memoryview, objects with __array__), as a check's np.asarray sees them
+        array = np.asarray(value)
+    except Exception:  # noqa: BLE001 - any object at all may be given
+        array = None
+    if array is not None and array.dtype.kind in _NUMERIC_KINDS:
+        return {"type": "ndarray", "ref": arrays.add(array)}
     return {"type": "unsupported", "kind": _article(type(value).__name__)}
 
 
