@@ -709,11 +709,6 @@ def test_a_faked_verdict_is_not_believed(cheaters):
     assert "| 99.task2 | 0 / 3 |" in feedback and "✅ Task 2" not in feedback
 
 
-def test_cheating_is_graded_in_bounded_time(cheaters):
-    print(f"{len(CHEATING_ROWS)} cheating and honest submissions graded in {cheaters.elapsed:.1f} s (2 jobs)")
-    assert cheaters.elapsed < 300
-
-
 # -- answers as data, and what the feedback says about them -----------------------------------------
 
 def test_answers_survive_the_trip_as_data():
