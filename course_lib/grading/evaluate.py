@@ -1,0 +1,356 @@
+"""The trusted processes that run the instructor's checks on a submission's answers.
+
+A *check server* (:func:`main`, started by :class:`CheckServer` as ``python -I -B -X
+pycache_prefix=...``: isolated from the environment and the working folder, and
+reading no byte-code cache that anyone else could have written) never runs student
+code. It reads from stdin one line of JSON ``{"lab_folder", "checks": {grade_id:
+spec}, "timeout"}``, imports the check functions (the lab's folder is searched last,
+for check modules kept next to the lab) and answers ``{"ready": true}``. Then, for
+each line ``{"answers": path, "results": path}``, it forks a *fresh* child, which
+has imported the checks but seen no submission's data, and which
+
+- reads the answers each check cell handed over (``{grade_id: payload}``, see
+  :mod:`.export`) from the file ``answers``;
+- writes one line per check ``{"grade_id", "outcome", "stdout", "ename", "evalue"}``
+  to the file ``results``, where ``outcome`` is ``passed``, ``error`` (the check
+  raised: ``ename``, ``evalue``), ``unanswerable`` (the answers could not be handed
+  to the check: ``evalue`` says why) or ``timeout``; and exits.
+
+The server kills a child that overruns its time and answers ``{"done": true}``.
+Forking after the imports spares every submission the seconds of importing
+python-control and the checks, while each submission's checks still run in a
+process of their own.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import os
+import signal
+import sys
+from typing import Any
+
+__all__ = ["CheckServer", "evaluate_check", "main"]
+
+
+class _CheckTimeout(BaseException):
+    """Raised in the check when it overruns its time (not an Exception, so checks cannot catch it)."""
+
+
+def _on_alarm(_signum, _frame):
+    raise _CheckTimeout()
+
+
+#: Words of a numpydoc parameter type -> the coarse kind of value it asks for (see :func:`.answers.category`).
+_DECLARED = (("control.", "system", "a python-control system"), ("transferfunction", "system", "a transfer function"),
+             ("statespace", "system", "a state-space system"), ("lti", "system", "a python-control system"),
+             ("callable", "function", "a function"), ("function", "function", "a function"),
+             ("array", "array", "an array of numbers"), ("dict", "mapping", "a dict"),
+             ("float", "number", "a number"), ("int", "number", "a number"))
+#: Kinds of answer each declared kind cannot be (anything else is left to the check).
+_CONFLICTS = {"function": {"number", "array", "system", "text", "none", "mapping", "other"},
+              "system": {"number", "array", "function", "text", "none", "mapping"},
+              "array": {"function", "system", "text", "none", "mapping", "other"},
+              "number": {"function", "system", "text", "none", "mapping", "other"},
+              "mapping": {"number", "array", "function", "system", "text", "none"}}
+
+
+def _declared_parameters(check) -> dict[str, tuple[str, str, str]]:
+    """Parameter name -> (kind, what it should be, its description), from the check's numpydoc docstring."""
+    import inspect
+    lines = (inspect.getdoc(check) or "").splitlines()
+    try:
+        start = next(i for i, line in enumerate(lines) if line.strip() == "Parameters") + 2
+    except StopIteration:
+        return {}
+    declared, names = {}, []
+    for line in lines[start:]:
+        if line and not line.startswith(" ") and " : " in line:
+            names_text, kind_text = line.split(" : ", 1)
+            names = [name.strip() for name in names_text.split(",")]
+            kind = next(((kind, what) for word, kind, what in _DECLARED if word in kind_text.lower()), None)
+            for name in names:
+                if kind is not None:
+                    declared[name] = (kind[0], kind[1], "")
+        elif line.startswith(" ") and names:
+            for name in names:
+                if name in declared and not declared[name][2]:
+                    declared[name] = (*declared[name][:2], line.strip())
+        elif line.strip() and not line.startswith(" "):
+            break
+    return declared
+
+
+def _kind_problems(check, spec: dict, payload: Any) -> list[str]:
+    """Feedback for answers of another kind than the check declares: "`v1` should be ..., got a function"."""
+    import inspect
+    from .answers import category, describe, unpack
+    try:
+        tree, _ = unpack(payload)
+        arguments = tree["arguments"]
+        parameters = list(inspect.signature(check).parameters)
+    except Exception:  # noqa: BLE001 - no better feedback then
+        return []
+    declared = _declared_parameters(check)
+    problems = []
+    for index, argument in enumerate(arguments):
+        if not isinstance(argument, dict) or not argument.get("defined"):
+            continue
+        name = argument.get("name") or (parameters[index] if index < len(parameters) else None)
+        if name not in declared:
+            continue
+        kind, what, description = declared[name]
+        given = argument.get("value")
+        if category(given) in _CONFLICTS.get(kind, ()):
+            about = f" ({name}: {description[0].lower() + description[1:].rstrip('.')})" if description else ""
+            problems.append(f"`{argument.get('source')}` should be {what}{about}, got {describe(given)}")
+    return problems
+
+
+def _rebuild(payload: Any) -> tuple[list, dict, list[str]]:
+    from .answers import AnswerError, RecordedFunction, decode, unpack
+    tree, arrays = unpack(payload)
+    if not isinstance(tree, dict) or not isinstance(tree.get("arguments"), list):
+        raise AnswerError("the answers are not in the grader's format")
+    problems = [str(problem) for problem in tree.get("problems", []) if isinstance(problem, str)]
+    calls = tree.get("calls") if isinstance(tree.get("calls"), dict) else {}
+    values, keywords = [], {}
+    for index, argument in enumerate(tree["arguments"]):
+        if not isinstance(argument, dict) or not argument.get("defined"):
+            continue
+        encoded = argument.get("value")
+        if isinstance(encoded, dict) and encoded.get("type") == "function":
+            recorded = {}
+            for pair in calls.get(str(index), []):
+                if not (isinstance(pair, list) and len(pair) == 2 and isinstance(pair[0], str)
+                        and isinstance(pair[1], dict)):
+                    raise AnswerError("malformed recorded calls")
+                key, outcome = pair
+                if "value" in outcome:
+                    recorded[key] = ("value", decode(outcome["value"], arrays))
+                elif isinstance(outcome.get("raised"), list) and len(outcome["raised"]) == 2:
+                    recorded[key] = ("raised", str(outcome["raised"][0]), str(outcome["raised"][1]))
+            value = RecordedFunction(str(encoded.get("name", "function")), recorded)
+        else:
+            value = decode(encoded, arrays)
+        if argument.get("name"):
+            keywords[str(argument["name"])] = value
+        else:
+            values.append(value)
+    return values, keywords, problems
+
+
+def evaluate_check(check, spec: dict, payload: Any, timeout: float) -> dict:
+    """Run one check on the answers of ``payload``; the result line (see the module's docstring)."""
+    from .answers import AnswerError, NotRecorded
+    result = {"grade_id": spec["grade_id"], "outcome": "passed", "stdout": "", "ename": "", "evalue": ""}
+    if payload is None:
+        return {**result, "outcome": "unanswerable", "evalue": "the check's answers were not handed over "
+                "(the notebook stopped before the check)"}
+    try:
+        values, keywords, problems = _rebuild(payload)
+    except (AnswerError, RecursionError, ValueError, TypeError) as error:
+        return {**result, "outcome": "unanswerable", "evalue": f"the answers could not be read: {error}"}
+    if problems:
+        return {**result, "outcome": "unanswerable", "evalue": "; ".join(problems)}
+    if len(values) != len(spec["args"]) or len(keywords) != len(spec["kwargs"]):
+        return {**result, "outcome": "unanswerable", "evalue": "the answers handed over do not match the check"}
+    output = io.StringIO()
+    signal.setitimer(signal.ITIMER_REAL, timeout)
+    try:
+        with contextlib.redirect_stdout(output):
+            check(*values, **keywords)
+    except _CheckTimeout:
+        result.update(outcome="timeout")
+    except NotRecorded as error:
+        result.update(outcome="unanswerable", evalue=str(error))
+    except Exception as error:  # noqa: BLE001 - a failed check is a result
+        result.update(outcome="error", ename=type(error).__name__, evalue=str(error))
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+    result["stdout"] = output.getvalue()[-4000:]
+    if result["outcome"] != "passed":
+        kinds = _kind_problems(check, spec, payload)
+        if kinds:
+            result.update(outcome="unanswerable", evalue="; ".join(kinds))
+    return result
+
+
+def _send(line: dict) -> None:
+    sys.stdout.write(json.dumps(line) + "\n")
+    sys.stdout.flush()
+
+
+def _child(checks: dict, setup: dict, request: dict) -> None:
+    """In the forked child: the checks of one submission (never returns)."""
+    code = 0
+    try:
+        with open(request["answers"], encoding="utf-8") as file:
+            answers = json.load(file)
+        with open(request["results"], "w", encoding="utf-8") as out:
+            for grade_id, spec in setup["checks"].items():
+                out.write(json.dumps(evaluate_check(checks[grade_id], spec, answers.get(grade_id),
+                                                    float(setup["timeout"]))) + "\n")
+                out.flush()
+    except BaseException:  # noqa: BLE001 - the server reports the checks that have no result
+        code = 1
+    finally:
+        os._exit(code)
+
+
+def _wait(pid: int, budget: float) -> int | None:
+    """Wait for the child ``pid`` for up to ``budget`` seconds, then kill it; its exit status or ``None``."""
+    import time
+    deadline = time.monotonic() + budget
+    while time.monotonic() < deadline:
+        done, status = os.waitpid(pid, os.WNOHANG)
+        if done:
+            return os.waitstatus_to_exitcode(status)
+        time.sleep(0.01)
+    os.kill(pid, signal.SIGKILL)
+    os.waitpid(pid, 0)
+    return None
+
+
+def main() -> int:
+    """The check server: import the checks, then evaluate each request in a fresh forked child."""
+    sys.dont_write_bytecode = True
+    setup = json.loads(sys.stdin.readline())
+    sys.path.append(setup["lab_folder"])
+    signal.signal(signal.SIGALRM, _on_alarm)
+    from .checkcells import CheckCall, resolve_check
+    checks = {}
+    for grade_id, spec in setup["checks"].items():
+        call = CheckCall(grade_id, spec["module"], spec["attribute"], tuple(spec["path"]), spec["function"])
+        checks[grade_id] = resolve_check(call)
+    _send({"ready": True})
+    budget = 30.0 + (float(setup["timeout"]) + 5.0) * max(1, len(checks))
+    for line in sys.stdin:
+        request = json.loads(line)
+        pid = os.fork()
+        if pid == 0:
+            _child(checks, setup, request)
+        _send({"done": True, "exit": _wait(pid, budget)})
+    return 0
+
+
+class CheckServer:
+    """The grader's side of one check server: start it once, then hand it each submission's answers.
+
+    Parameters
+    ----------
+    lab_folder : Path
+        The lab's folder (searched last for check modules kept next to the lab).
+    calls : dict
+        Grade id -> :class:`~course_lib.grading.checkcells.CheckCall`.
+    timeout : float
+        Seconds each check may run.
+
+    The server starts at once and imports the checks meanwhile. One server serves one
+    submission at a time (a lock serializes the requests); use one per job.
+    """
+
+    def __init__(self, lab_folder, calls: dict, timeout: float):
+        import dataclasses
+        import subprocess
+        import tempfile
+        import threading
+        self.calls = calls
+        self.timeout = timeout
+        self._lock = threading.Lock()
+        self._ready = False
+        self._count = 0
+        self._folder = tempfile.TemporaryDirectory(prefix="course-lab-checks-")
+        setup = {"lab_folder": os.path.abspath(lab_folder), "timeout": timeout,
+                 "checks": {grade_id: dataclasses.asdict(call) for grade_id, call in calls.items()}}
+        self._errors = open(os.path.join(self._folder.name, "stderr.txt"), "w+", encoding="utf-8")
+        environment = {**os.environ, "MPLBACKEND": "Agg",  # a check that draws opens no window
+                       "OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}  # threads and fork do not mix
+        self.process = subprocess.Popen(
+            [sys.executable, "-I", "-B", "-X", f"pycache_prefix={self._folder.name}",
+             "-c", "import sys; from course_lib.grading.evaluate import main; sys.exit(main())"],
+            cwd=self._folder.name, env=environment, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
+            stderr=self._errors, text=True, bufsize=1)
+        self.process.stdin.write(json.dumps(setup) + "\n")
+        self.process.stdin.flush()
+
+    def _stderr(self) -> str:
+        self._errors.flush()
+        self._errors.seek(0)
+        return self._errors.read()[-2000:].strip()
+
+    def _line(self) -> dict:
+        line = self.process.stdout.readline()
+        if not line.strip():
+            raise RuntimeError("the grader's check process stopped: " + self._stderr())
+        return json.loads(line)
+
+    def results(self, answers: dict) -> dict[str, dict]:
+        """Run every check on ``answers`` (grade id -> payload) in a fresh process; grade id -> result line.
+
+        A check without a result (its process overran the time budget or failed) gets
+        outcome ``timeout``.
+
+        Raises
+        ------
+        RuntimeError
+            When the server fails (it cannot import the checks, or died).
+        """
+        with self._lock:
+            if not self._ready:
+                self._line()
+                self._ready = True
+            self._count += 1
+            answers_path = os.path.join(self._folder.name, f"answers-{self._count}.json")
+            results_path = os.path.join(self._folder.name, f"results-{self._count}.jsonl")
+            with open(answers_path, "w", encoding="utf-8") as file:
+                json.dump(answers, file)
+            try:
+                self.process.stdin.write(json.dumps({"answers": answers_path, "results": results_path}) + "\n")
+                self.process.stdin.flush()
+                self._line()
+            except (BrokenPipeError, json.JSONDecodeError) as error:
+                raise RuntimeError(f"the grader's check process failed ({error}): {self._stderr()}") from None
+            results: dict[str, dict] = {}
+            if os.path.exists(results_path):
+                with open(results_path, encoding="utf-8") as file:
+                    for line in file:
+                        try:
+                            message = json.loads(line)
+                        except json.JSONDecodeError:
+                            continue
+                        results[message["grade_id"]] = message
+                os.remove(results_path)
+            os.remove(answers_path)
+        for grade_id in self.calls:
+            results.setdefault(grade_id, {"grade_id": grade_id, "outcome": "timeout", "stdout": "",
+                                          "ename": "", "evalue": ""})
+        return results
+
+    def close(self) -> None:
+        """End the server and remove its folder."""
+        for stream in (self.process.stdin,):
+            try:
+                stream.close()
+            except OSError:
+                pass
+        try:
+            self.process.wait(timeout=5)
+        except Exception:  # noqa: BLE001 - it would not end: kill it
+            self.process.kill()
+            self.process.wait()
+        for stream in (self.process.stdout, self._errors):
+            stream.close()
+        self._folder.cleanup()
+
+    def __enter__(self) -> "CheckServer":
+        return self
+
+    def __exit__(self, *_exception) -> None:
+        self.close()
+
+
+if __name__ == "__main__":
+    sys.exit(main())
