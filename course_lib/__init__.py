@@ -16,14 +16,6 @@ The labs import its modules by topic::
 
 from importlib.metadata import PackageNotFoundError, version as _version
 
-import numpy as _numpy  # noqa: F401  (loads numpy's BLAS, so that the limit below reaches it)
-import scipy.linalg as _scipy_linalg  # noqa: F401  (and scipy's)
-from threadpoolctl import threadpool_limits as _threadpool_limits
-
-# The course's matrices have a handful of rows. For them a second BLAS thread is pure overhead, and
-# on a busy machine (two cores shared with a browser, or with a second kernel) it makes a 4 x 4 matrix
-# exponential cost 16 ms instead of 0.1 ms: every explorer frame would pay that. One thread it is.
-_threadpool_limits(limits=1, user_api="blas")
 
 try:
     __version__ = _version("course-labs")

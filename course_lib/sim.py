@@ -9,6 +9,8 @@ moment the state leaves a bound it returns ``nan`` instead of numbers near
 
 from __future__ import annotations
 
+from . import _threads  # noqa: F401  (one BLAS thread: see course_lib._threads)
+
 import warnings
 
 import control

@@ -14,6 +14,7 @@ grids for the explorers, and root-locus branches that can be drawn as lines.
 - :mod:`.canonical` — controllability and observability, canonical forms, Kalman decomposition
 """
 
+from .. import _threads  # noqa: F401  (one BLAS thread: see course_lib._threads)
 from .canonical import (CanonicalForm, KalmanDecomposition, RankReport, controllable_form,
                         kalman_decomposition, observable_form, rank_report)
 from .frequency import (BodeFactors, Harmonic, Margins, default_frequencies, frequency_response,

@@ -23,6 +23,7 @@ Modules, by the kind of plant:
 - :mod:`.hydraulics` — the valve-controlled cylinder, linear and nonlinear
 """
 
+from .. import _threads  # noqa: F401  (one BLAS thread: see course_lib._threads)
 from .electromechanical import dc_motor
 from .hydraulics import hydraulic_cylinder, hydraulic_cylinder_nonlinear
 from .joints import (compliant_joint, elastic_joint, flexible_joint, flexible_joint_velocity,
