@@ -532,7 +532,8 @@ widgets.Explorer(
                            widgets.Curve("start", "x0", style="o", color="C3"),
                            widgets.Curve("equilibrium", "equilibrium", style="+", color="0.2")],
                           "velocity ẏ", "m/s", xlabel="position y in m", include=(0.0,), xmargin=0.08)],
-     [widgets.BodePanel(["G"], title="Bode plot of G(s) = 1/(m s² + d s + k)", heights=(1.0, 0.8)),
+     [widgets.BodePanel(["G"], title="Bode plot of G(s) = 1/(m s² + d s + k)", heights=(1.0, 0.8),
+                        phase_range=(-190.0, 10.0)),                  # two poles: from 0° to −180°
       widgets.PoleZeroPanel(title="eigenvalues of A")]],
     title="Example 12: mass–spring–damper in state space", figsize=(8.6, 6.4))
 

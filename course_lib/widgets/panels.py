@@ -401,15 +401,23 @@ class BodePanel(Panel):
         Title of the magnitude axes.
     heights : tuple of float, optional
         Relative heights of magnitude and phase axes.
+    phase_range : tuple of float, optional
+        Fixed limits of the phase axes in degrees, for a system whose phase stays within a known
+        range (a second-order system: ``(-190, 10)``); by default they follow the curves on a
+        45-degree raster.
     """
 
     def __init__(self, curves, *, loop: bool = False, key: str = "frequency", title: str | None = None,
-                 heights: tuple = (1.4, 1.0)):
+                 heights: tuple = (1.4, 1.0), phase_range: tuple | None = None):
         super().__init__(key)
         self.curves = sequence_of("curves", curves, Curve)
         self.loop = bool(loop)
         self.title = title
         self.heights = tuple(heights)
+        if phase_range is not None and not (finite("phase_range low", phase_range[0])
+                                            < finite("phase_range high", phase_range[1])):
+            raise ValueError(f"phase_range must be (low, high) in degrees with low < high, got {phase_range!r}.")
+        self.phase_range = None if phase_range is None else (float(phase_range[0]), float(phase_range[1]))
 
     def _build(self) -> None:
         ax_mag, ax_phase = self.axes
@@ -452,7 +460,7 @@ class BodePanel(Panel):
         magnitude = np.concatenate(magnitudes) if magnitudes else np.zeros(0)
         phase = np.concatenate(phases) if phases else np.zeros(0)
         ax_mag.set_ylim(*steady_limits(self._limits(ax_mag), magnitude, include=(0.0,) if self.loop else ()))
-        ax_phase.set_ylim(*phase_limits(phase, include=(-180.0,) if self.loop else ()))
+        ax_phase.set_ylim(*(self.phase_range or phase_limits(phase, include=(-180.0,) if self.loop else ())))
         if self.loop:
             self._mark_margins(data.margins)
 
