@@ -22,13 +22,19 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from . import __version__
-from .grading import (
-    Fingerprint, IntegrityError, LabError, ReleaseError, RunOptions, Sandbox, SandboxUnavailable,
-    SubmissionGrade, feedback_folder, grade_submissions, lint_lab, load_lab, release_labs, submission_labels,
-    write_feedback, write_gradebook,
-)
-from .grading.gradebook import MergeError, feedback_names, format_points, merge_gradebooks, shard
-from .grading.grade import local_check_modules
+
+try:
+    from .grading import (
+        Fingerprint, IntegrityError, LabError, ReleaseError, RunOptions, Sandbox, SandboxUnavailable,
+        SubmissionGrade, feedback_folder, grade_submissions, lint_lab, load_lab, release_labs,
+        submission_labels, write_feedback, write_gradebook,
+    )
+    from .grading.gradebook import MergeError, feedback_names, format_points, merge_gradebooks, shard
+    from .grading.grade import local_check_modules
+except ImportError as error:                    # installed without the grading extra
+    _MISSING = error
+else:
+    _MISSING = None
 
 __all__ = ["build_parser", "main"]
 
@@ -246,6 +252,11 @@ def _grade(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``course-lab`` with ``argv`` (default: the command line); return the exit code."""
+    if _MISSING is not None:
+        print(f"course-lab needs the packages of the grading extra ({_MISSING.name or _MISSING} is missing): "
+              "install them with  pip install \"course-labs[grade]\"  (the course environment, "
+              "environment.txt, has them).", file=sys.stderr)
+        return 2
     args = build_parser().parse_args(argv)
     commands = {"release": _release, "lint": _lint, "grade": _grade, "gradebook": _merge}
     return commands[args.command](args)

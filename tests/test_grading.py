@@ -827,3 +827,11 @@ def test_shards_are_disjoint_and_merge_into_one_gradebook(tmp_path, cli):
     assert sorted(path.name for path in (tmp_path / "all-feedback").glob("*.md")) == [
         "absent.md", "broken.md", "essay.pdf.md", "other.md"]
     assert cli("gradebook", "merge", "part1.csv", "part1.csv", "--out", "twice.csv", cwd=tmp_path)[0] == 2
+
+
+def test_course_lab_without_the_grading_extra_says_what_to_install(monkeypatch, capsys):
+    from course_lib import cli
+
+    monkeypatch.setattr(cli, "_MISSING", ModuleNotFoundError("No module named 'nbval'", name="nbval"))
+    assert cli.main(["lint", "x.ipynb"]) == 2
+    assert 'pip install "course-labs[grade]"' in capsys.readouterr().err
