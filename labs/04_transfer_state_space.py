@@ -76,11 +76,7 @@ G2 = control.tf([4.0], [1.0, 2.0], inputs="a", outputs="y", name="G2")
 H = control.tf([1.0], [0.1, 1.0], inputs="y", outputs="m", name="H")     # a sensor with a 0.1 s lag
 omega = np.logspace(-2, 3, 200)
 
-
-def same_transfer(connected, reduced) -> bool:
-    """Whether two SISO systems have the same frequency response on the grid ``omega``."""
-    return np.allclose(analysis.system_response(connected, omega), analysis.system_response(reduced, omega),
-                       rtol=1e-9, atol=1e-12)
+same_transfer = analysis.same_frequency_response    # the same input-output behaviour, any form
 
 
 series = control.interconnect([G1, G2], inputs="u", outputs="y")

@@ -47,10 +47,7 @@ plots.use_course_style()
 # %matplotlib inline
 
 
-def same_transfer(a, b, omega=np.logspace(-2, 3, 200)) -> bool:
-    """Whether two SISO systems have the same frequency response on a grid of frequencies."""
-    return np.allclose(analysis.system_response(a, omega), analysis.system_response(b, omega), rtol=1e-9,
-                       atol=1e-12)
+same_transfer = analysis.same_frequency_response    # the same input-output behaviour, any form
 
 
 def shown(matrix, digits: int = 3) -> list:

@@ -105,3 +105,10 @@ def test_stability_margin_is_the_inverse_peak_sensitivity():
     peak_sensitivity = np.max(np.abs(1.0 / (1.0 + response)))
     assert analysis.stability_margin(response) == pytest.approx(1.0 / peak_sensitivity)
     assert np.isnan(analysis.stability_margin([np.nan]))
+
+
+def test_same_frequency_response_sees_one_behaviour_in_any_form():
+    motor = models.dc_motor()[0, 0]
+    assert analysis.same_frequency_response(motor, control.tf(motor))
+    assert analysis.same_frequency_response(control.tf([2.0], [1.0, 2.0]), control.ss([[-2.0]], [[1.0]], [[2.0]], [[0.0]]))
+    assert not analysis.same_frequency_response(control.tf([2.0], [1.0, 2.0]), control.tf([2.1], [1.0, 2.0]))

@@ -7,9 +7,8 @@ import pytest
 from course_lib import analysis, models
 
 
-def same_transfer(a, b, omega=np.logspace(-2, 4, 60)) -> bool:
-    return np.allclose(analysis.system_response(a, omega), analysis.system_response(b, omega), rtol=1e-7,
-                       atol=1e-12)
+def same_transfer(a, b) -> bool:
+    return analysis.same_frequency_response(a, b, omega=np.logspace(-2, 4, 60), rtol=1e-7)
 
 
 SYSTEMS = [

@@ -112,3 +112,16 @@ def test_a_panel_belongs_to_one_explorer():
     widgets.curve_explorer(lambda a: {"y": ([0, 1], [0, a])}, {"a": (0.0, 1.0, 0.5)}, panel)
     with pytest.raises(ValueError, match="once|belongs"):
         widgets.curve_explorer(lambda a: {"y": ([0, 1], [0, a])}, {"a": (0.0, 1.0, 0.5)}, panel)
+
+
+def test_bode_panel_converts_an_unchanged_response_once_and_a_new_one_again():
+    panel = widgets.BodePanel(["G"])
+    explorer = widgets.Explorer(
+        lambda k: widgets.Frame({"frequency": widgets.FrequencyData(OMEGA, {"G": RESPONSE if k < 1 else k * RESPONSE})}),
+        {"k": (0.0, 2.0, 0.5)}, [panel])
+    first = panel._converted["G"][1]
+    explorer.set(k=0.7)                                   # the same response object: kept
+    assert panel._converted["G"][1] is first
+    explorer.set(k=1.5)                                   # a new one: converted
+    np.testing.assert_allclose(explorer.lines["G.magnitude"].get_ydata(),
+                               analysis.magnitude_phase(1.5 * RESPONSE)[0])

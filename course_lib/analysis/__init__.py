@@ -18,7 +18,8 @@ from .. import _threads  # noqa: F401  (one BLAS thread: see course_lib._threads
 from .canonical import (CanonicalForm, KalmanDecomposition, RankReport, controllable_form,
                         kalman_decomposition, observable_form, rank_report)
 from .frequency import (BodeFactors, Harmonic, Margins, default_frequencies, frequency_response,
-                        harmonic_fit, loop_margins, magnitude_phase, stability_margin, system_response)
+                        harmonic_fit, loop_margins, magnitude_phase, same_frequency_response, stability_margin,
+                        system_response)
 from .locus import RootLocus, closed_loop_poles, root_locus
 from .poles import STABILITY_TOL, DominantPole, dominant_pole, format_poles, is_stable, stability
 from .structure import channel, dc_gain, format_transfer, properness, relative_degree, signal_index
@@ -27,7 +28,7 @@ from .time import StepMetrics, default_horizon, nice_ceiling, step_metrics
 __all__ = [
     "STABILITY_TOL", "is_stable", "stability", "DominantPole", "dominant_pole", "format_poles",
     "StepMetrics", "step_metrics", "default_horizon", "nice_ceiling",
-    "Margins", "loop_margins", "frequency_response", "system_response", "magnitude_phase",
+    "Margins", "loop_margins", "frequency_response", "system_response", "same_frequency_response", "magnitude_phase",
     "default_frequencies", "stability_margin", "BodeFactors", "Harmonic", "harmonic_fit",
     "signal_index", "channel", "dc_gain", "relative_degree", "properness", "format_transfer",
     "RootLocus", "closed_loop_poles", "root_locus",

@@ -11,7 +11,7 @@ from .._validate import finite
 from .poles import _poles_of
 
 __all__ = [
-    "Margins", "loop_margins", "frequency_response", "system_response", "magnitude_phase",
+    "Margins", "loop_margins", "frequency_response", "system_response", "same_frequency_response", "magnitude_phase",
     "default_frequencies", "stability_margin", "BodeFactors", "Harmonic", "harmonic_fit",
 ]
 
@@ -140,6 +140,37 @@ def system_response(system: control.LTI, omega) -> np.ndarray:
         raise ValueError("system must be a python-control system with one input and one output.")
     ss = system if isinstance(system, control.StateSpace) else control.ss(system)
     return frequency_response(ss.A, ss.B, ss.C, ss.D, omega)
+
+
+def same_frequency_response(a: control.LTI, b: control.LTI, omega=None, rtol: float = 1e-9) -> bool:
+    """Whether two SISO systems have the same frequency response: the same input-output behaviour.
+
+    Whatever their form (transfer function, state space, an interconnection) or state
+    coordinates, two systems are the same from input to output exactly when their
+    frequency responses agree.
+
+    Parameters
+    ----------
+    a, b : control.LTI
+        The systems (one input, one output each).
+    omega : array_like, optional
+        Frequencies in rad/s; by default :func:`default_frequencies` of both systems' poles.
+    rtol : float, optional
+        Relative tolerance.
+
+    Returns
+    -------
+    bool
+
+    Examples
+    --------
+    >>> same_frequency_response(control.tf([1.0], [1.0, 1.0]), control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]]))
+    True
+    """
+    if omega is None:
+        omega = default_frequencies(np.concatenate([np.atleast_1d(a.poles()), np.atleast_1d(b.poles())]), points=200)
+    ra, rb = system_response(a, omega), system_response(b, omega)
+    return bool(np.allclose(ra, rb, rtol=rtol, atol=1e-12 * max(1.0, float(np.nanmax(np.abs(rb))))))
 
 
 def default_frequencies(poles, points: int = 500, decades: float = 2.0) -> np.ndarray:

@@ -134,10 +134,6 @@ class Choice:
         return ipw.ToggleButtons(options=list(self.options), value=self.value, description=self.label or name,
                                  style={"description_width": "initial", "button_width": "auto"})
 
-    @staticmethod
-    def coerce(spec) -> "Param | Choice":
-        return spec
-
 
 def control_of(spec) -> "Param | Choice":
     """A :class:`Param` or :class:`Choice` from a parameter's specification."""
@@ -454,7 +450,7 @@ def shown_limits(ax, axis: str, drawn: bool):
     return ax.get_ylim() if axis == "y" else ax.get_xlim()
 
 
-def sequence_of(name: str, items, kind) -> tuple:
+def sequence_of(items, kind) -> tuple:
     """``items`` as a tuple of ``kind`` (one item or a sequence), via ``kind.coerce``."""
     if isinstance(items, (str, kind)) or not isinstance(items, Sequence):
         items = (items,)

@@ -40,7 +40,7 @@ def unstable_window(scale: float) -> tuple[float, float]:
     return (-1.5 * scale, 2.5 * scale) if scale > 0 else (2.5 * scale, -1.5 * scale)
 
 
-def step_readouts(metrics: analysis.StepMetrics, unit: str = "") -> dict:
+def step_readouts(metrics: analysis.StepMetrics) -> dict:
     """Readouts of a step response: overshoot, rise and settling time."""
     return {
         "overshoot": fmt(metrics.overshoot, "%"),

@@ -294,8 +294,8 @@ class TimePanel(Panel):
                  effort_unit: str = "", events: dict | None = None, key: str = "response",
                  title: str | None = None, heights: tuple = (1.4, 1.0), legend: str = "above"):
         super().__init__(key)
-        self.curves = sequence_of("curves", curves, Curve)
-        self.effort = sequence_of("effort", effort, Curve) if effort is not None else ()
+        self.curves = sequence_of(curves, Curve)
+        self.effort = sequence_of(effort, Curve) if effort is not None else ()
         self.labels = (ylabel, unit, effort_label, effort_unit)
         self.events = dict(events or {})
         self.title = title
@@ -410,10 +410,11 @@ class BodePanel(Panel):
     def __init__(self, curves, *, loop: bool = False, key: str = "frequency", title: str | None = None,
                  heights: tuple = (1.4, 1.0), phase_range: tuple | None = None):
         super().__init__(key)
-        self.curves = sequence_of("curves", curves, Curve)
+        self.curves = sequence_of(curves, Curve)
         self.loop = bool(loop)
         self.title = title
         self.heights = tuple(heights)
+        self._converted = {}
         if phase_range is not None and not (finite("phase_range low", phase_range[0])
                                             < finite("phase_range high", phase_range[1])):
             raise ValueError(f"phase_range must be (low, high) in degrees with low < high, got {phase_range!r}.")
@@ -452,7 +453,7 @@ class BodePanel(Panel):
                 self.lines[f"{curve.key}.magnitude"].set_data([], [])
                 self.lines[f"{curve.key}.phase"].set_data([], [])
                 continue
-            magnitude, phase = analysis.magnitude_phase(response, phase_window=window)
+            magnitude, phase = self._bode_data(curve.key, response, window)
             self.lines[f"{curve.key}.magnitude"].set_data(omega, magnitude)
             self.lines[f"{curve.key}.phase"].set_data(omega, phase)
             magnitudes.append(magnitude)
@@ -463,6 +464,16 @@ class BodePanel(Panel):
         ax_phase.set_ylim(*(self.phase_range or phase_limits(phase, include=(-180.0,) if self.loop else ())))
         if self.loop:
             self._mark_margins(data.margins)
+
+    def _bode_data(self, key: str, response, window) -> tuple[np.ndarray, np.ndarray]:
+        """Magnitude and phase of ``response``; a response the frames hand over unchanged (a fixed
+        comparison) is converted once, not on every slider move."""
+        cached = self._converted.get(key)
+        if cached is not None and cached[0] is response:   # the object itself is kept, so `is` is safe
+            return cached[1], cached[2]
+        magnitude, phase = analysis.magnitude_phase(response, phase_window=window)
+        self._converted[key] = (response, magnitude, phase)
+        return magnitude, phase
 
     def _mark_margins(self, margins) -> None:
         if margins is not None and np.isfinite(margins.gain_crossover) and np.isfinite(margins.phase_margin):
@@ -819,7 +830,7 @@ class CurvesPanel(Panel):
                  xscale: str = "linear", xlim: tuple | None = None, ylim: tuple | None = None,
                  include: tuple = (), title: str | None = None, xmargin: float = 0.0):
         super().__init__(key="")
-        self.curves = sequence_of("curves", curves, Curve)
+        self.curves = sequence_of(curves, Curve)
         if not self.curves:
             raise ValueError("A panel needs at least one curve.")
         self.ylabel, self.unit, self.xlabel, self.title = ylabel, unit, xlabel, title
