@@ -451,11 +451,16 @@ class TestGradeRuns:
                    f"pathlib.Path({str(pids)!r}).write_text(f'{{os.getpid()}} {{child.pid}}')\n"
                    f"while True:\n    pass\n")
         nbformat.write(with_exercise(lab_notebook(), "99.task2", runaway), tmp_path / "runaway.ipynb")
+        # The limit must leave room for kernel start-up and task 1, whose time depends on the machine
+        # and on what the other worker runs: it is set from an honest run measured just before.
         start = time.monotonic()
-        # 8 s: kernel start-up and task 1 must fit before the limit also while the other worker runs tests
+        honest = grade_submission(load_lab(LAB), LAB, RunOptions(cell_timeout=60), sandbox=None)
+        limit = max(8.0, 3 * (time.monotonic() - start))
+        assert honest.total == 6.5, honest.status
+        start = time.monotonic()
         grade = grade_submission(load_lab(LAB), tmp_path / "runaway.ipynb",
-                                 RunOptions(cell_timeout=60, total_timeout=8), sandbox=None)
-        assert time.monotonic() - start < 18
+                                 RunOptions(cell_timeout=60, total_timeout=limit), sandbox=None)
+        assert time.monotonic() - start < limit + 10
         assert (grade.status, grade.total) == ("timed out", 2.0)
         for pid in map(int, pids.read_text().split()):
             assert not process_alive(pid), f"process {pid} of the submission survived"
