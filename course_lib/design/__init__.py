@@ -1,12 +1,18 @@
 """Controllers of the course, built as explicit state-space models or gains.
 
 - :mod:`.pid` — the PID family (P, PI, PD, PID with a filtered derivative)
+- :mod:`.loop_shaping` — the magnitude optimum for a PI controller
+- :mod:`.state_feedback` — pole placement (Ackermann, Bass–Gura), the prefilter,
+  the quadratic cost of a state-feedback gain
 
 A controller takes the control error ``e = r - y`` and returns the plant input
 ``u``; state-feedback and observer gains are matrices that :mod:`course_lib.loops`
 closes around a plant.
 """
 
+from .loop_shaping import MagnitudeOptimumPI, magnitude_optimum_pi
 from .pid import pid
+from .state_feedback import bass_gura_toeplitz, place_poles, prefilter, quadratic_cost
 
-__all__ = ["pid"]
+__all__ = ["pid", "MagnitudeOptimumPI", "magnitude_optimum_pi", "place_poles", "prefilter", "quadratic_cost",
+           "bass_gura_toeplitz"]

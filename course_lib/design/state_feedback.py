@@ -1,0 +1,223 @@
+"""State-feedback design (lecture vii): pole placement, the prefilter, the quadratic cost.
+
+The control law is ``u = -K x + V w``. Pole placement chooses ``K`` so that
+``A - B K`` has prescribed eigenvalues (Bass–Gura or Ackermann, both the teaching
+formulas of the slides for one input); the prefilter ``V`` makes the output follow a
+constant reference without error; the cost ``J = x0^T P x0`` is what the LQR
+minimizes over ``K``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg
+
+from .._validate import one_of
+from ..analysis import format_poles, rank_report
+
+__all__ = ["place_poles", "prefilter", "quadratic_cost", "bass_gura_toeplitz"]
+
+_METHODS = ("ackermann", "bass-gura")
+
+
+def _plant(A, B) -> tuple[np.ndarray, np.ndarray]:
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    n = A.shape[0]
+    if A.ndim != 2 or A.shape != (n, n):
+        raise ValueError(f"A must be a square matrix, got shape {A.shape}.")
+    B = np.asarray(B, dtype=float)
+    if B.size % n or B.ndim > 2:
+        raise ValueError(f"B must have one row per state ({n}), got shape {B.shape}.")
+    return A, B.reshape(n, -1)
+
+
+def _desired_poles(poles, n: int) -> np.ndarray:
+    poles = np.atleast_1d(np.asarray(poles, dtype=complex)).ravel()
+    if poles.size != n:
+        raise ValueError(f"the system has {n} states, so {n} closed-loop poles are needed; got {poles.size} "
+                         f"({format_poles(poles)}).")
+    if not np.all(np.isfinite(poles)):
+        raise ValueError(f"the desired poles must be finite numbers, got {poles}.")
+    scale = max(1.0, float(np.max(np.abs(poles))))
+    unmatched = [p for p in poles
+                 if abs(p.imag) > 1e-9 * scale and not np.any(np.abs(poles - np.conj(p)) <= 1e-9 * scale)]
+    if unmatched:
+        raise ValueError(f"the pole {format_poles(unmatched[:1])} comes without its conjugate: a real gain K gives "
+                         "a real characteristic polynomial, whose complex roots come in pairs a ± bj.")
+    return poles
+
+
+def bass_gura_toeplitz(characteristic) -> np.ndarray:
+    """The upper-triangular Toeplitz matrix ``T`` of the Bass–Gura formula ``k = (alpha - a)^T (C_r T)^-1``.
+
+    Parameters
+    ----------
+    characteristic : array_like
+        ``1, a_1, ..., a_n`` of ``a(s) = s^n + a_1 s^(n-1) + ... + a_n`` (``numpy.poly(A)``).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``n x n``, ones on the diagonal and ``a_k`` on the ``k``-th superdiagonal: first
+        row ``1, a_1, ..., a_(n-1)``.
+    """
+    a = np.asarray(characteristic, dtype=float)
+    n = a.size - 1
+    return scipy.linalg.toeplitz(np.eye(n)[0], a[:n])
+
+
+def place_poles(A, B, poles, method: str = "ackermann") -> np.ndarray:
+    """State-feedback gain ``K`` with ``eig(A - B K) = poles``, for one input.
+
+    Parameters
+    ----------
+    A : array_like
+        System matrix, ``n x n``.
+    B : array_like
+        Input vector, ``n`` numbers (one input).
+    poles : array_like of complex
+        The ``n`` desired closed-loop poles; complex ones with their conjugates.
+    method : {"ackermann", "bass-gura"}, optional
+        Ackermann's formula ``K = e_n^T C_r^-1 alpha(A)``, or Bass–Gura
+        ``K = (alpha - a)^T (C_r T)^-1``; the same gain in exact arithmetic.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``K``, shape ``(1, n)``.
+
+    Raises
+    ------
+    ValueError
+        For more than one input (use ``control.place``), a wrong number of poles, a
+        complex pole without its conjugate, an unknown method, or an uncontrollable
+        pair ``(A, B)`` (the message names the rank of ``C_r``).
+
+    Notes
+    -----
+    Both formulas invert the controllability matrix. For a nearly uncontrollable
+    pair it is nearly singular and ``K`` comes out large: moving a mode that the
+    input barely reaches takes a large effort. ``control.place`` (a robust
+    multi-input algorithm) is the better tool beyond a handful of states.
+
+    Examples
+    --------
+    The double integrator, poles at -1 and -2: ``s^2 + 3 s + 2``.
+
+    >>> place_poles([[0, 1], [0, 0]], [0, 1], [-1, -2])
+    array([[2., 3.]])
+    """
+    method = one_of("method", method, _METHODS)
+    A, B = _plant(A, B)
+    n = A.shape[0]
+    if B.shape[1] != 1:
+        raise ValueError(f"place_poles is the single-input formula, and B has {B.shape[1]} columns: "
+                         "for several inputs use control.place(A, B, poles).")
+    poles = _desired_poles(poles, n)
+    report = rank_report(A, B, np.zeros((1, n)))
+    if not report.controllable:
+        raise ValueError(f"(A, B) is not controllable: rank C_r = {report.controllable_rank} < n = {n}, so "
+                         f"{n - report.controllable_rank} pole(s) of A cannot be moved by state feedback.")
+    alpha = np.real(np.poly(poles))
+    Cr = np.hstack([np.linalg.matrix_power(A, k) @ B for k in range(n)])
+    if method == "ackermann":
+        alpha_of_A = np.zeros_like(A)
+        for coefficient in alpha:              # Horner: alpha(A) = (...(A + a1 I) A + ...) + an I
+            alpha_of_A = alpha_of_A @ A + coefficient * np.eye(n)
+        last_row_of_inverse = np.linalg.solve(Cr.T, np.eye(n)[-1])
+        K = last_row_of_inverse @ alpha_of_A
+    else:
+        a = np.poly(A)
+        K = np.linalg.solve((Cr @ bass_gura_toeplitz(a)).T, alpha[1:] - a[1:])
+    return np.real(K).reshape(1, n)
+
+
+def prefilter(A, B, C, K):
+    """Prefilter ``V = (C (B K - A)^-1 B)^-1`` for zero steady-state error to a constant reference.
+
+    Parameters
+    ----------
+    A, B, C : array_like
+        The plant (``n`` states, ``m`` inputs, ``m`` outputs).
+    K : array_like
+        State-feedback gain, ``m x n``.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``V``: a number for one input and one output, else an ``m x m`` matrix.
+
+    Raises
+    ------
+    ValueError
+        If the shapes do not fit, ``A - B K`` has a pole at the origin, or the
+        static gain ``C (B K - A)^-1 B`` is singular — the plant has a zero at the
+        origin (state feedback moves poles, not zeros), so no constant ``V`` makes
+        ``y`` follow a constant ``w``.
+
+    Examples
+    --------
+    >>> prefilter([[0, 1], [0, 0]], [0, 1], [1, 0], [[2, 3]])
+    2.0
+    """
+    A, B = _plant(A, B)
+    n, m = B.shape
+    C = np.asarray(C, dtype=float)
+    if C.size % n:
+        raise ValueError(f"C must have one column per state ({n}), got shape {C.shape}.")
+    C = C.reshape(-1, n)
+    K = np.asarray(K, dtype=float)
+    if K.size != m * n:
+        raise ValueError(f"K must be {m} x {n} (one row per input, one column per state), got shape {K.shape}.")
+    K = K.reshape(m, n)
+    if C.shape[0] != m:
+        raise ValueError(f"the prefilter needs as many outputs as inputs; C has {C.shape[0]} rows, B {m} columns.")
+    closed = B @ K - A
+    closed_poles = np.linalg.eigvals(-closed)
+    scale = max(1.0, float(np.max(np.abs(closed_poles))))
+    if np.min(np.abs(closed_poles)) <= 1e-12 * scale:
+        raise ValueError("A - B K has a pole at the origin, so the closed loop has no static gain to invert: "
+                         "choose K that moves every pole off the origin.")
+    static_gain = C @ np.linalg.solve(closed, B)
+    size = np.linalg.norm(C) * np.linalg.norm(np.linalg.inv(closed)) * np.linalg.norm(B)
+    if np.min(np.linalg.svd(static_gain, compute_uv=False)) <= 1e-10 * size:
+        raise ValueError("the static gain C (B K - A)^-1 B of the closed loop is zero (singular): the plant has "
+                         "a zero at the origin, which state feedback cannot move, so no prefilter V exists. "
+                         "Integral action or another output is needed.")
+    V = np.linalg.inv(static_gain)
+    return float(V[0, 0]) if m == 1 else V
+
+
+def quadratic_cost(A, B, K, Q, R, x0) -> float:
+    """Cost ``J = integral of (x^T Q x + u^T R u) dt = x0^T P x0`` of ``u = -K x`` from ``x0``.
+
+    ``P`` solves the Lyapunov equation of the closed loop,
+    ``(A - B K)^T P + P (A - B K) = -(Q + K^T R K)``.
+
+    Parameters
+    ----------
+    A, B : array_like
+        The plant.
+    K : array_like
+        State-feedback gain, ``m x n``.
+    Q, R : array_like
+        Weights of the states (``n x n``) and the inputs (``m x m``).
+    x0 : array_like
+        Initial state (or, for a step, the initial distance to the final state).
+
+    Returns
+    -------
+    float
+        ``J``; ``inf`` when ``A - B K`` is not stable (the integral diverges).
+    """
+    A, B = _plant(A, B)
+    n, m = B.shape
+    K = np.asarray(K, dtype=float).reshape(m, n)
+    Q = np.atleast_2d(np.asarray(Q, dtype=float))
+    R = np.atleast_2d(np.asarray(R, dtype=float))
+    x0 = np.asarray(x0, dtype=float).reshape(n)
+    closed = A - B @ K
+    if np.max(np.linalg.eigvals(closed).real) >= 0.0:
+        return float("inf")
+    P = scipy.linalg.solve_continuous_lyapunov(closed.T, -(Q + K.T @ R @ K))
+    return float(x0 @ P @ x0)
