@@ -23,13 +23,13 @@ Panels: :class:`TimePanel`, :class:`BodePanel`, :class:`NyquistPanel`,
 """
 
 from .base import Choice, Explorer, Frame, Param, Verdict, fmt, verdict_of_stability
-from .explorers import curve_explorer, loop_explorer, system_explorer
+from .explorers import LoopFrames, SystemFrames, curve_explorer, loop_explorer, system_explorer
 from .panels import (BodePanel, Curve, CurvesPanel, FrequencyData, LocusData, NyquistPanel, Panel, PoleZeroData,
                      PoleZeroPanel, RootLocusPanel, SpecRegion, TimeData, TimePanel)
 
 __all__ = [
     "Param", "Choice", "Frame", "Verdict", "fmt", "verdict_of_stability", "Explorer",
-    "loop_explorer", "system_explorer", "curve_explorer",
+    "loop_explorer", "system_explorer", "curve_explorer", "LoopFrames", "SystemFrames",
     "Curve", "Panel", "TimePanel", "TimeData", "BodePanel", "NyquistPanel", "FrequencyData",
     "PoleZeroPanel", "PoleZeroData", "SpecRegion", "RootLocusPanel", "LocusData", "CurvesPanel",
 ]

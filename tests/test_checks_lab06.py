@@ -1,0 +1,153 @@
+"""Lab 06's checks: every correct route passes, the usual mistakes fail with a hint that names them."""
+
+import control
+import numpy as np
+import pytest
+
+from course_lib import analysis, design, loops
+from course_lib.checks import CheckFailed, lab06
+
+MOTOR = lab06.TASK.motor()
+R, L, PSI, B, J = (lab06.TASK.R, lab06.TASK.L, lab06.TASK.psi, lab06.TASK.B, lab06.TASK.J)
+K_S = PSI / (R * B + PSI**2)
+
+
+def from_poles():
+    slow, fast = sorted(-1.0 / MOTOR.poles().real, reverse=True)
+    return slow / (2 * K_S * fast), slow
+
+
+def from_time_constant_estimates():
+    """The hand route: T_m = J R / (psi^2 + R B), T_e = L / R."""
+    T_m, T_e = J * R / (PSI**2 + R * B), L / R
+    return T_m / (2 * K_S * T_e), T_m
+
+
+def from_the_helper():
+    tuned = design.magnitude_optimum_pi(MOTOR)
+    return tuned.Kp, tuned.Ti
+
+
+def from_the_characteristic_polynomial():
+    """Time constants from the roots of L J s^2 + (R J + L B) s + R B + psi^2 by the quadratic formula."""
+    a, b, c = L * J, R * J + L * B, R * B + PSI**2
+    roots = (-b + np.array([1.0, -1.0]) * np.sqrt(b * b - 4 * a * c)) / (2 * a)
+    slow, fast = -1.0 / roots
+    return slow / (2 * (PSI / c) * fast), slow
+
+
+ROUTES = [from_poles, from_time_constant_estimates, from_the_helper, from_the_characteristic_polynomial]
+KP, TI = from_poles()
+SLOW, FAST = sorted(-1.0 / MOTOR.poles().real, reverse=True)
+
+
+@pytest.mark.parametrize("route", ROUTES)
+def test_task1_accepts_every_route(route, capsys):
+    lab06.task1(*route())
+    assert capsys.readouterr().out.startswith("✅")
+
+
+@pytest.mark.parametrize("Kp, Ti, words", [
+    (FAST / (2 * K_S * SLOW), FAST, "fast \\(electrical\\) time constant"),          # cancelled the fast pole
+    (KP, 1.0 / SLOW, "corner frequency in rad/s"),
+    (KP, 1.0 / FAST, "fast pole's frequency"),
+    (TI / (2 * FAST), TI, "static gain K_s is missing"),
+    (TI * K_S / (2 * FAST), TI, "multiplies K_p where it should divide"),
+    (1.0 / (2 * FAST), TI, "loop gain K = 1/\\(2 T_σ\\)"),
+    (1.0 / (2 * K_S * FAST), TI, "T_i is missing"),
+    (TI / (K_S * FAST), TI, "factor 2 is missing"),
+    (-KP, TI, "positive feedback"),
+    (1.5 * KP, TI, "does not give the magnitude optimum"),
+    (KP, 1.5 * TI, "not the motor's slow time constant"),
+    (KP, -TI, "positive time"),
+    ("3.1", TI, None),                      # a string is read as a number where it is one
+])
+def test_task1_names_the_usual_mistakes(Kp, Ti, words, capsys):
+    if words is None:
+        lab06.task1(Kp, Ti)
+        assert capsys.readouterr().out.startswith("✅")
+        return
+    with pytest.raises(CheckFailed, match=words):
+        lab06.task1(Kp, Ti)
+
+
+def closed_loop_step(Kp, Ti, t, route="loops"):
+    if route == "loops":
+        response = loops.close_loop(MOTOR, design.pid(Kp, Kp / Ti)).simulate(t, r=1.0)
+        return response.y, response.u
+    controller = control.tf([Kp * Ti, Kp], [Ti, 0.0])
+    speed = control.feedback(controller * control.tf(MOTOR), 1)
+    effort = control.feedback(controller, control.tf(MOTOR))
+    return (control.forced_response(speed, t, np.ones_like(t)).outputs,
+            control.forced_response(effort, t, np.ones_like(t)).outputs)
+
+
+T_STEP = np.linspace(0.0, 0.005, 2001)
+
+
+@pytest.mark.parametrize("route", ["loops", "python-control"])
+@pytest.mark.parametrize("gains", [from_poles, from_time_constant_estimates])
+def test_task2_accepts_the_loop_by_any_route(route, gains, capsys):
+    Kp, Ti = gains()
+    omega, u = closed_loop_step(Kp, Ti, T_STEP, route)
+    lab06.task2(Kp, Ti, T_STEP, omega, u)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+def test_task2_takes_another_grid(capsys):
+    t = np.linspace(0.0, 0.004, 801)
+    lab06.task2(KP, TI, t, *closed_loop_step(KP, TI, t))
+    assert capsys.readouterr().out.startswith("✅")
+
+
+def test_task2_names_the_usual_mistakes():
+    omega, u = closed_loop_step(KP, TI, T_STEP)
+    open_loop = control.forced_response(MOTOR, T_STEP, np.ones_like(T_STEP)).outputs
+    with pytest.raises(CheckFailed, match="open-loop response to 1 V"):
+        lab06.task2(KP, TI, T_STEP, open_loop, np.ones_like(T_STEP))
+    with pytest.raises(CheckFailed, match="looks like the control voltage"):
+        lab06.task2(KP, TI, T_STEP, u, u)
+    with pytest.raises(CheckFailed, match="u_step"):
+        lab06.task2(KP, TI, T_STEP, omega, -u)
+    with pytest.raises(CheckFailed, match="omega_step at t ="):
+        lab06.task2(KP, TI, T_STEP, closed_loop_step(KP, TI, T_STEP / 2)[0], u)   # simulated on another grid
+    with pytest.raises(CheckFailed, match="task 1 first"):
+        lab06.task2(KP, FAST, T_STEP, omega, u)
+    with pytest.raises(CheckFailed, match="t_step"):
+        lab06.task2(KP, TI, T_STEP[:100], omega[:100], u[:100])              # stops before it settles
+
+
+def response_metrics(Kp, Ti):
+    t = np.linspace(0.0, 0.01, 20001)
+    omega, _ = closed_loop_step(Kp, Ti, t)
+    return analysis.step_metrics(t, omega, final_value=1.0)
+
+
+@pytest.mark.parametrize("gains", [from_poles, from_time_constant_estimates])
+def test_task3_accepts_the_numbers_of_the_response(gains, capsys):
+    Kp, Ti = gains()
+    coarse = analysis.step_metrics(T_STEP, closed_loop_step(Kp, Ti, T_STEP)[0], final_value=1.0)
+    lab06.task3(Kp, Ti, coarse.overshoot, coarse.settling_time)
+    assert capsys.readouterr().out.startswith("✅")
+    exact = response_metrics(Kp, Ti)
+    lab06.task3(Kp, Ti, exact.overshoot, exact.settling_time)
+
+
+def test_task3_names_the_usual_mistakes():
+    metrics = response_metrics(KP, TI)
+    with pytest.raises(CheckFailed, match="in %, not as a fraction"):
+        lab06.task3(KP, TI, metrics.overshoot / 100, metrics.settling_time)
+    with pytest.raises(CheckFailed, match="peak in % of the final value"):
+        lab06.task3(KP, TI, 100 + metrics.overshoot, metrics.settling_time)
+    with pytest.raises(CheckFailed, match="overshoot = 16.3"):
+        lab06.task3(KP, TI, 16.3, metrics.settling_time)
+    with pytest.raises(CheckFailed, match="milliseconds"):
+        lab06.task3(KP, TI, metrics.overshoot, 1000 * metrics.settling_time)
+    with pytest.raises(CheckFailed, match="±2 % band"):
+        lab06.task3(KP, TI, metrics.overshoot, 4.6 * 2 * FAST)                # the 1 % estimate 4.6/σ
+    with pytest.raises(CheckFailed, match="task 1 first"):
+        lab06.task3(2 * KP, TI, metrics.overshoot, metrics.settling_time)
+
+
+def test_the_reference_design_overshoots_by_e_to_the_minus_pi():
+    assert response_metrics(*from_the_helper()).overshoot == pytest.approx(100 * np.exp(-np.pi), abs=0.01)
