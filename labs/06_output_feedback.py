@@ -482,7 +482,7 @@ plt.show()
 # Try: the slides' PID ($K_p = 2.5$, $T_i = 1.67$ s, $T_d = 0.4$ s) — then raise $T_d$ and watch the poles
 # enter the allowed region; lower $T_i$ until the loop goes unstable; set $T_d = 0$ for PI.
 
-# %%
+# %% tags=["nbval-ignore-output"]
 process_with_load = control.ss(process.A, np.hstack([process.B, process.B]), process.C, [[0.0, 0.0]],
                                inputs=["u", "d"], outputs=["y"])
 
@@ -587,8 +587,7 @@ lab06.task1(Kp, Ti)
 #
 # Close the loop of your controller and the motor, and simulate a **unit step of the speed reference**
 # ($\omega_{ref} = 1$ rad/s) over `t_step` below. Store the speed in `omega_step` and the control voltage in
-# `u_step` (arrays over `t_step`). Then read from your response the overshoot in % (`overshoot`) and the
-# settling time into the ±2 % band in s (`settling_time`).
+# `u_step` (arrays over `t_step`).
 
 # %%
 t_step = np.linspace(0.0, 0.005, 2001)                           # s: the loop is fast
@@ -599,14 +598,24 @@ controller = design.pid(Kp, Kp / Ti)
 speed_loop = loops.close_loop(motor, controller, control_input="u", output="omega")
 step = speed_loop.simulate(t_step, r=1.0)
 omega_step, u_step = step.y, step.u
-step_numbers = analysis.step_metrics(t_step, omega_step, final_value=1.0)
-overshoot, settling_time = step_numbers.overshoot, step_numbers.settling_time
 # END SOLUTION
-print(f"overshoot {overshoot:.2f} %, settling time (2 %) {1e3 * settling_time:.3g} ms, "
-      f"control voltage from {u_step[0]:.3g} V to {u_step[-1]:.3g} V")
+print(f"speed at the end {omega_step[-1]:.4g} rad/s; control voltage from {u_step[0]:.3g} V to {u_step[-1]:.3g} V")
 
 # %% grade={"id": "06.task2", "points": 2} tags=["check"]
 lab06.task2(Kp, Ti, t_step, omega_step, u_step)
+
+# %% [markdown]
+# ### Task 3 — overshoot and settling time
+#
+# Read from your response the overshoot in % (`overshoot`) and the settling time into the ±2 % band around
+# the final value in s (`settling_time`). Compare the overshoot with the magnitude optimum's promise.
+
+# %% exercise="06.task3" tags=["exercise"]
+# BEGIN SOLUTION
+step_numbers = analysis.step_metrics(t_step, omega_step, final_value=1.0)
+overshoot, settling_time = step_numbers.overshoot, step_numbers.settling_time
+# END SOLUTION
+print(f"overshoot {overshoot:.2f} %, settling time (2 %) {1e3 * settling_time:.3g} ms")
 
 # %% grade={"id": "06.task3", "points": 1} tags=["check"]
 lab06.task3(Kp, Ti, overshoot, settling_time)
