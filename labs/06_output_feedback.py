@@ -212,8 +212,8 @@ plt.show()
 # $y(t) = 1 - e^{-\sigma t}\big(\cos\omega_d t + \frac{\sigma}{\omega_d}\sin\omega_d t\big)$. The overshoot
 # appears where $\dot y = h = 0$ first, at $t_p = \pi/\omega_d$, and is $M_p = e^{-\pi\zeta/\sqrt{1-\zeta^2}}$.
 #
-# **The slides' overshoot values are off.** Two slides list $M_p \cong 5\,\%$, $16\,\%$ and $25\,\%$ — on the
-# second $35\,\%$ — for $\zeta = 0.7$, $0.5$, $0.3$. The formula, and a simulation, give:
+# **What the slides list, and what the formula gives.** Two slides list $M_p \cong 5\,\%$, $16\,\%$ and
+# $25\,\%$ — on the second $35\,\%$ — for $\zeta = 0.7$, $0.5$, $0.3$. The formula, and a simulation, give:
 
 # %%
 t_second = sim.time_grid(20.0, 4001)
@@ -225,17 +225,19 @@ for zeta, slide in ((0.7, "5 %"), (0.5, "16 %"), (0.3, "25 % and 35 %")):
           f"at t_p = {t_peak:.2f} s = π/ω_d = {np.pi / np.sqrt(1 - zeta**2):.2f} s  — the slides: {slide}")
 
 # %% [markdown]
-# So $\zeta = 0.7$ gives 4.6 %, $\zeta = 0.5$ gives 16.3 % and $\zeta = 0.3$ gives **37.2 %** — neither 25 % nor
-# 35 %.
+# So 5 % and 16 % are fair roundings of 4.6 % and 16.3 %; for $\zeta = 0.3$ the first slide's **25 % is wrong**
+# (a typo the second slide corrects to 35 %, itself 37.2 % rounded down).
 #
 # **Specifications as a region of the s-plane.** Each time-domain requirement on the dominant pair is a
 # region (the slides' three pictures, superposed):
 #
-# - rise time $t_r \lesssim 1.8/\omega_n$: a larger natural frequency gives a smaller rise time, so
+# - rise time (10–90 %) $t_r \approx 1.8/\omega_n$ for moderate damping (the rule of Franklin, Powell and
+#   Emami-Naeini): a larger natural frequency gives a smaller rise time, so
 #   $\omega_n \ge 1.8/t_r$ — outside a **circle**;
 # - overshoot: a larger angle from the imaginary axis gives less overshoot, so $\zeta \ge \zeta(M_p)$ —
 #   inside a **wedge** around the negative real axis;
-# - settling time (to 1 %): $t_s \approx 4.6/\sigma$, so $\sigma \ge 4.6/t_s$ — left of a **vertical line**.
+# - settling time (to 1 %): $e^{-\sigma t_s} = 0.01$ gives $t_s \approx 4.6/\sigma$, so $\sigma \ge 4.6/t_s$ — left of a
+#   **vertical line** (the extracted slide reads "$\sigma \ge 4.6/{-1}$": the $t_s$ under the fraction is lost).
 #
 # For $M_p \le 10\,\%$, $t_s \le 4$ s and $t_r \le 1$ s the allowed region is the unshaded part below; the
 # poles of two second-order systems are marked: one meets the specification, one does not.
@@ -403,29 +405,32 @@ print(f"P control of 1/(s+1)³ is stable for k_p < 8 (the Routh bound of lab 08)
 # Read the figure as the slides do: **P** alone speeds the response up and leaves the static error
 # $1/(1 + k_p)$, and more gain means more oscillation; **I** removes the static error (any $k_i > 0$), at the
 # price of overshoot and slow tails when it is too strong; **D** adds damping — the oscillations of (c) die
-# out as $k_d$ grows, until a large $k_d$ makes the response sluggish again and the control signal spiky.
+# out as $k_d$ grows; a large $k_d$ ($k_d = 4$) still rises fastest but creeps into its final value with a slow
+# tail (it settles later than $k_d = 2$), and its control signal is spiky.
 #
 # ## 6 Loop shaping with the second-order approximation: the magnitude optimum
 #
 # Shape the loop as an integrator and a lag,
 #
-# $$L(s) = \frac{K}{s\,(T_1 s + 1)} \quad\Longrightarrow\quad
-#   G_{cl}(s) = \frac{K}{T_1 s^2 + s + K} = \frac{1}{(T_1/K) s^2 + (1/K) s + 1}.$$
+# $$L(s) = \frac{K}{s\,(T_\sigma s + 1)} \quad\Longrightarrow\quad
+#   G_{cl}(s) = \frac{K}{T_\sigma s^2 + s + K} = \frac{1}{(T_\sigma/K) s^2 + (1/K) s + 1}.$$
 #
-# $T_1$ is assigned first (it sets the bandwidth of the closed loop), then $K$. The **magnitude optimum**
-# takes $K = 1/(2 T_1)$:
+# (The slide calls this time constant $T_1$; we write $T_\sigma$, because below $T_1$ is the plant's **slow**
+# time constant, the one the controller cancels — while $T_\sigma$ is the lag that **stays** in the loop.)
+# $T_\sigma$ is assigned first (it sets the bandwidth of the closed loop), then $K$. The **magnitude optimum**
+# takes $K = 1/(2 T_\sigma)$:
 #
-# $$G_{cl}(s) = \frac{1}{2 T_1^2 s^2 + 2 T_1 s + 1}, \qquad \omega_n = \frac{1}{\sqrt 2\, T_1}, \qquad
-#   \zeta = T_1 \omega_n = \frac{1}{\sqrt 2} \approx 0.707 .$$
+# $$G_{cl}(s) = \frac{1}{2 T_\sigma^2 s^2 + 2 T_\sigma s + 1}, \qquad \omega_n = \frac{1}{\sqrt 2\, T_\sigma}, \qquad
+#   \zeta = T_\sigma \omega_n = \frac{1}{\sqrt 2} \approx 0.707 .$$
 #
-# In the $-20$ dB/decade range $|L(j\omega)| \approx K/\omega = \frac12 \frac{\omega_1}{\omega}$, so at the corner
-# frequency $\omega_1 = 1/T_1$ (where $-20$ dB/dec turns into $-40$ dB/dec) the asymptote is at $\frac12 \approx
+# In the $-20$ dB/decade range $|L(j\omega)| \approx K/\omega = \frac12 \frac{\omega_\sigma}{\omega}$, so at the corner
+# frequency $\omega_\sigma = 1/T_\sigma$ (where $-20$ dB/dec turns into $-40$ dB/dec) the asymptote is at $\frac12 \approx
 # -6$ dB. **The slide's overshoot is slightly off**: it says "≈ 4.7 %"; for $\zeta = 1/\sqrt2$ the overshoot is
 # exactly $e^{-\pi} = 4.3\,\%$:
 
 # %%
-T1_shape = 1.0
-shaped = control.tf([1.0 / (2 * T1_shape)], [T1_shape, 1.0, 0.0])
+T_sigma_shape = 1.0
+shaped = control.tf([1.0 / (2 * T_sigma_shape)], [T_sigma_shape, 1.0, 0.0])
 shaped_closed = control.ss(control.feedback(shaped, 1))
 t_shape = sim.time_grid(20.0, 4001)
 y_shape = sim.simulate(shaped_closed.A, shaped_closed.B, shaped_closed.C, shaped_closed.D, t_shape,
@@ -433,8 +438,8 @@ y_shape = sim.simulate(shaped_closed.A, shaped_closed.B, shaped_closed.C, shaped
 margins_shape = analysis.loop_margins(shaped)
 print(f"ζ = {1 / np.sqrt(2):.4f}: overshoot e^(−π) = {100 * np.exp(-np.pi):.2f} % (simulated "
       f"{100 * (y_shape.max() - 1):.2f} %) — the slide says 4.7 %")
-print(f"at ω_1 = 1/T_1: asymptote 1/2 = {decibels(0.5):.1f} dB, true |L(jω_1)| = {decibels(shaped(1j / T1_shape)):.1f} dB; "
-      f"crossover ω_c = {margins_shape.gain_crossover * T1_shape:.3f}/T_1, phase margin {margins_shape.phase_margin:.1f}°")
+print(f"at ω_σ = 1/T_σ: asymptote 1/2 = {decibels(0.5):.1f} dB, true |L(jω_σ)| = {decibels(shaped(1j / T_sigma_shape)):.1f} dB; "
+      f"crossover ω_c = {margins_shape.gain_crossover * T_sigma_shape:.3f}/T_σ, phase margin {margins_shape.phase_margin:.1f}°")
 
 # %% [markdown]
 # **Applied to a plant.** A plant with real poles, $G(s) = K_s / \big((T_1 s + 1)(T_2 s + 1)\cdots\big)$ with
@@ -475,12 +480,19 @@ plt.show()
 # %% [markdown]
 # ## 7 Explorer: a PID loop with its specification
 #
-# The process $1/(s+1)^3$ under the filtered PID of the ideal form, with a load disturbance $d = 0.5$ at the
-# plant input after 15 s. Move $K_p$, $T_i$, $T_d$ and the filter ratio $T_d/\tau_d$, and the specification
+# The process $1/(s+1)^3$ under the filtered PID of the ideal form, with a load $d = -0.5$ at the plant input
+# after 15 s (it pulls the output down until the integrator has made up for it). Move $K_p$, $T_i$, $T_d$ and the filter ratio $T_d/\tau_d$, and the specification
 # (maximum overshoot and settling time): the step response with the control signal, the Bode plot of $L$
-# with its margins, $|S|$ and $|T|$, and the closed-loop poles over the region the specification allows.
-# Try: the slides' PID ($K_p = 2.5$, $T_i = 1.67$ s, $T_d = 0.4$ s) — then raise $T_d$ and watch the poles
-# enter the allowed region; lower $T_i$ until the loop goes unstable; set $T_d = 0$ for PI.
+# with its margins, $|S|$ and $|T|$, and the closed-loop poles over the region the specification allows
+# (settling to 1 %, so $\sigma \ge 4.6/t_s$). Two readouts judge the specification: by the **poles** (are they all
+# in the allowed region?) and by the **response** (the measured overshoot and 1 % settling time). Try:
+#
+# - the slides' PID ($K_p = 2.5$, $T_i = 1.67$ s, $T_d = 0.4$ s): 34 % overshoot; raise $T_d$ to about 1.2 s and
+#   the overshoot falls to 6 %;
+# - $T_d = 1.6$ s with $T_d/\tau_d = 20$: the response meets the specification although a slow pole pair sits in
+#   the shaded region — the controller's two zeros lie right next to it and nearly cancel it. The region
+#   speaks of **dominant** poles; a pole with a zero beside it does not dominate;
+# - lower $T_i$ until the loop goes unstable; set $T_d = 0$ for PI.
 
 # %% tags=["nbval-ignore-output"]
 process_with_load = control.ss(process.A, np.hstack([process.B, process.B]), process.C, [[0.0, 0.0]],
@@ -495,8 +507,9 @@ def ideal_pid(Kp, Ti, Td, ratio):
 pid_loop = widgets.LoopFrames(process_with_load, ideal_pid,
                               {"Kp": widgets.Param(0.1, 10.0, 2.5), "Ti": widgets.Param(0.2, 30.0, 1.67),
                                "Td": widgets.Param(0.0, 3.0, 0.4), "ratio": widgets.Param(5, 20, 10)},
-                              control_input="u", disturbance_input="d", disturbance=(0.5, 15.0), t_final=30.0,
-                              omega=(1e-2, 1e2))
+                              control_input="u", disturbance_input="d", disturbance=(-0.5, 15.0), t_final=30.0,
+                              omega=(1e-3, 1e2))
+POLE_VIEW = -6.0                         # 1/s: poles and zeros left of this (the derivative filter's) stay off the map
 
 
 def pid_frame(Kp, Ti, Td, ratio, overshoot_max, settling_max):
@@ -507,16 +520,25 @@ def pid_frame(Kp, Ti, Td, ratio, overshoot_max, settling_max):
     region = widgets.SpecRegion(zeta_min=damping_for(overshoot_max), sigma_min=4.6 / settling_max)
     tau = Td / ratio
     controller_zeros = np.roots([Kp * tau + Kp * Td, Kp + Kp / Ti * tau, Kp / Ti])
+    poles = frame["poles"]
+    in_view = lambda points: points[points.real > POLE_VIEW]
     frame.data.update({
         "S": (pid_loop.omega, decibels(S)), "T": (pid_loop.omega, decibels(L * S)),
-        "poles": widgets.PoleZeroData(frame["poles"], controller_zeros, process.poles(), region),
+        "poles": widgets.PoleZeroData(in_view(poles), in_view(controller_zeros), process.poles(), region),
     })
-    frame.readouts["peak |S|"] = widgets.fmt(np.max(np.abs(S)), "")
-    metrics = frame.data.get("metrics")
-    if metrics is not None:
-        met = (np.isfinite(metrics.settling_time) and metrics.overshoot <= overshoot_max
-               and metrics.settling_time <= settling_max)
-        frame.readouts["specification"] = widgets.Verdict("met", "#2e7d32") if met else widgets.Verdict("not met")
+    stable = frame["stability"] == "stable"
+    frame.readouts["peak |S|"] = widgets.fmt(np.max(np.abs(S)) if stable else None)
+    zeta, sigma = -poles.real / np.abs(poles), -poles.real
+    inside = bool(np.all((zeta >= region.zeta_min - 1e-9) & (sigma >= region.sigma_min - 1e-9)))
+    frame.readouts["poles in region"] = widgets.Verdict("all", "#2e7d32") if inside else widgets.Verdict("not all")
+    if stable:
+        response, metrics = frame["response"], frame["metrics"]
+        before_load = response.t < 15.0
+        settling = analysis.step_metrics(response.t[before_load], response.signals["y"][before_load],
+                                         final_value=metrics.final_value, settling_band=0.01).settling_time
+        met = np.isfinite(settling) and metrics.overshoot <= overshoot_max and settling <= settling_max
+        frame.readouts["settling (1 %)"] = widgets.fmt(settling, "s")
+        frame.readouts["response"] = widgets.Verdict("meets spec", "#2e7d32") if met else widgets.Verdict("fails spec")
     return frame
 
 
@@ -527,13 +549,14 @@ pid_explorer = widgets.Explorer(
      "Td": widgets.Param(0.0, 3.0, 0.4, label="T_d", unit="s"),
      "ratio": widgets.Choice([5, 10, 20], 10, label="T_d/τ_d"),
      "overshoot_max": widgets.Param(1.0, 40.0, 10.0, label="max overshoot", unit="%"),
-     "settling_max": widgets.Param(2.0, 30.0, 12.0, label="max settling", unit="s")},
+     "settling_max": widgets.Param(2.0, 15.0, 12.0, label="max settling (1 %)", unit="s")},
     [[widgets.TimePanel([widgets.Curve("r", "reference r", "--", color="0.45"), widgets.Curve("y", "output y")],
-                        "output y", effort=["u"], events={15.0: "load d on"}),
+                        "output y", effort=["u"], events={15.0: "load on"}),
       widgets.BodePanel(["L"], loop=True, title="loop transfer L = C·G")],
      [widgets.CurvesPanel([widgets.Curve("S", "|S|"), widgets.Curve("T", "|T|")], "magnitude", "dB",
                           xlabel="frequency ω in rad/s", xscale="log", include=(0.0,), title="sensitivities"),
-      widgets.PoleZeroPanel(title="closed-loop poles (×), controller zeros (○)", reference_label="plant")]],
+      widgets.PoleZeroPanel(title="poles ×, controller zeros ○, plant grey (Re s > −6)",
+                            reference_label="plant")]],
     title="PID control of 1/(s+1)³", figsize=(10.0, 6.6))
 pid_explorer
 
@@ -656,8 +679,8 @@ print(f"overshoot {metrics_hands_on.overshoot:.2f} % (e^(−π) = {100 * np.exp(
 #
 # **The price of cancelling the slow pole.** The cancelled pole is still there for a **load torque** $M_L$,
 # which enters the motor behind the controller's zero: the disturbance response recovers with the slow time
-# constant $T_i \approx 29$ ms, ten times slower than the 2 ms of the reference step. This is the known weakness
-# of the magnitude optimum (the symmetric optimum addresses it).
+# constant $T_i \approx 29$ ms, while the reference step settles in 1.7 ms. This is the known weakness of the
+# magnitude optimum (the symmetric optimum addresses it).
 
 # %%
 motor_with_load = models.dc_motor(**lab06.TASK.parameters())
@@ -675,7 +698,8 @@ dip = load_step.y.min()
 t_dip = t_load[np.argmin(load_step.y)]
 recovered = t_load[np.flatnonzero(np.abs(load_step.y) > 0.05 * abs(dip))[-1]]
 print(f"largest dip {dip:.3g} rad/s after {1e3 * t_dip:.2f} ms; back within 5 % of the dip after "
-      f"{1e3 * recovered:.0f} ms (3 T_i = {3e3 * lab06.TASK.tuning().Ti:.0f} ms)")
+      f"{1e3 * recovered:.0f} ms (3 T_i = {3e3 * lab06.TASK.tuning().Ti:.0f} ms): "
+      f"{recovered / metrics_hands_on.settling_time:.0f} times the reference step's settling time")
 
 # %% [markdown]
 # ## Key takeaways

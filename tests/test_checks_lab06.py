@@ -60,6 +60,9 @@ def test_task1_accepts_every_route(route, capsys):
     (1.5 * KP, TI, "does not give the magnitude optimum"),
     (KP, 1.5 * TI, "not the motor's slow time constant"),
     (KP, -TI, "positive time"),
+    (KP, 1000 * TI, "in ms"),
+    (TI, KP, "swapped"),
+    (KP, J * R / PSI**2, "without the friction B"),
     ("3.1", TI, None),                      # a string is read as a number where it is one
 ])
 def test_task1_names_the_usual_mistakes(Kp, Ti, words, capsys):
@@ -98,6 +101,21 @@ def test_task2_takes_another_grid(capsys):
     t = np.linspace(0.0, 0.004, 801)
     lab06.task2(KP, TI, t, *closed_loop_step(KP, TI, t))
     assert capsys.readouterr().out.startswith("✅")
+
+
+def test_task2_takes_a_grid_that_is_not_uniform(capsys):
+    t = np.concatenate([[0.0], np.geomspace(1e-7, 0.005, 500)])
+    fine = np.linspace(0.0, 0.005, 50001)
+    omega, u = (np.interp(t, fine, signal) for signal in closed_loop_step(KP, TI, fine))
+    lab06.task2(KP, TI, t, omega, u)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+def test_task2_names_a_grid_in_milliseconds():
+    t_ms = np.linspace(0.0, 5.0, 2001)
+    omega, u = closed_loop_step(KP, TI, t_ms / 1000.0)
+    with pytest.raises(CheckFailed, match="milliseconds"):
+        lab06.task2(KP, TI, t_ms, omega, u)
 
 
 def test_task2_names_the_usual_mistakes():
@@ -143,8 +161,21 @@ def test_task3_names_the_usual_mistakes():
         lab06.task3(KP, TI, 16.3, metrics.settling_time)
     with pytest.raises(CheckFailed, match="milliseconds"):
         lab06.task3(KP, TI, metrics.overshoot, 1000 * metrics.settling_time)
-    with pytest.raises(CheckFailed, match="±2 % band"):
+    with pytest.raises(CheckFailed, match="±1 % band|4.6/σ"):
         lab06.task3(KP, TI, metrics.overshoot, 4.6 * 2 * FAST)                # the 1 % estimate 4.6/σ
+    with pytest.raises(CheckFailed, match="4/σ"):
+        lab06.task3(KP, TI, metrics.overshoot, 4.0 * 2 * FAST)
+    t = np.linspace(0.0, 0.01, 20001)
+    y = closed_loop_step(KP, TI, t)[0]
+    for band, name in ((0.05, "±5 %"), (0.01, "±1 %")):
+        with pytest.raises(CheckFailed, match=name):
+            lab06.task3(KP, TI, metrics.overshoot, analysis.step_metrics(t, y, 1.0, settling_band=band).settling_time)
+    with pytest.raises(CheckFailed, match="ζ = 0.7"):
+        lab06.task3(KP, TI, 4.6, metrics.settling_time)
+    with pytest.raises(CheckFailed, match="slide's number"):
+        lab06.task3(KP, TI, 4.7, metrics.settling_time)
+    with pytest.raises(CheckFailed, match="±2 % band"):
+        lab06.task3(KP, TI, metrics.overshoot, 1.3 * metrics.settling_time)
     with pytest.raises(CheckFailed, match="task 1 first"):
         lab06.task3(2 * KP, TI, metrics.overshoot, metrics.settling_time)
 

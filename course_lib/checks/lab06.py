@@ -21,7 +21,7 @@ import numpy as np
 from .. import analysis, design, loops, models, sim
 from . import Check, CheckFailed, as_number, as_signal, as_time_grid, require_signal
 
-__all__ = ["MotorTask", "TASK", "reference_loop", "task1", "task2", "task3"]
+__all__ = ["MotorTask", "TASK", "reference_loop", "overshoot_of", "task1", "task2", "task3"]
 
 
 @dataclass(frozen=True)
@@ -64,6 +64,25 @@ def reference_loop(Kp: float | None = None, Ti: float | None = None) -> loops.Cl
     return loops.close_loop(TASK.motor(), design.pid(Kp, Kp / Ti), control_input="u", output="omega")
 
 
+def _on_grid(simulate, t: np.ndarray) -> dict:
+    """``simulate(grid)`` (a dict of signals on a uniform grid) on the student's grid ``t``, uniform or not."""
+    steps = np.diff(t)
+    if np.allclose(steps, steps[0], rtol=1e-6, atol=0.0):
+        return simulate(t)
+    fine = np.linspace(0.0, t[-1], 20001)
+    return {name: np.interp(t, fine, values) for name, values in simulate(fine).items()}
+
+
+def _step_on(loop: loops.ClosedLoop, t: np.ndarray) -> loops.Response:
+    """The loop's unit reference step on the student's grid ``t``."""
+    return loops.Response(t, _on_grid(lambda grid: loop.simulate(grid, r=1.0).signals, t))
+
+
+def overshoot_of(zeta: float) -> float:
+    """Overshoot in % of the standard second-order step response, 0 <= zeta < 1."""
+    return 100.0 * float(np.exp(-np.pi * zeta / np.sqrt(1.0 - zeta**2)))
+
+
 def _relative(value: float, target: float) -> float:
     return abs(value - target) / abs(target)
 
@@ -71,8 +90,14 @@ def _relative(value: float, target: float) -> float:
 def _require_ti(check: Check, Ti: float) -> None:
     tuned = TASK.tuning()
     slow, fast = tuned.time_constants
+    tuned_kp = tuned.Kp
     check.require(Ti > 0, f"Ti = {Ti:.4g}: the integrator time constant is a positive time in s.")
+    no_friction = TASK.J * TASK.R / TASK.psi**2
     for wrong, hint in (
+        (1000.0 * slow, "that looks like the slow time constant in ms; Ti is in s."),
+        (tuned_kp, "that looks like the gain: are Kp and Ti swapped?"),
+        (no_friction, "that is J R / Ψ², the mechanical time constant without the friction B: with B it is "
+                      "J R / (Ψ² + R B) — or take it from the poles."),
         (fast, "that is the fast (electrical) time constant. Cancel the slow pole: its lag is the one the "
                "integrator would otherwise fight, and the fast one is left for the gain to be set against."),
         (1.0 / slow, "that looks like the slow pole's corner frequency in rad/s; Ti is a time constant in s "
@@ -132,10 +157,15 @@ def task2(Kp, Ti, t, omega, u) -> None:
                          "np.linspace(0, 0.005, 2001)", name="t_step")
         omega = as_signal("omega_step", omega, t.size)
         u = as_signal("u_step", u, t.size)
-        loop = reference_loop(Kp, Ti)
-        response = loop.simulate(t, r=1.0)
+        response = _step_on(reference_loop(Kp, Ti), t)
+        if t[-1] >= 1.0:
+            in_ms = _step_on(reference_loop(Kp, Ti), t / 1000.0)
+            check.require(not np.allclose(omega, in_ms.y, rtol=0.01, atol=0.01),
+                          "t_step looks like milliseconds: the loop's time constants are in s, so simulate over "
+                          "a grid in s.")
         motor = TASK.motor()
-        open_step = sim.simulate(motor.A, motor.B, motor.C, motor.D, t, np.ones(t.size))[0]
+        open_step = _on_grid(lambda grid: {"omega": sim.simulate(motor.A, motor.B, motor.C, motor.D, grid,
+                                                              np.ones(grid.size))[0]}, t)["omega"]
         check.require(not np.allclose(omega, open_step, rtol=0.02, atol=1e-3),
                       "omega_step is the motor's open-loop response to 1 V: close the loop (the controller "
                       "acts on the error r − ω) and step the reference.")
@@ -159,18 +189,38 @@ def task3(Kp, Ti, overshoot, settling_time) -> None:
         overshoot = as_number("overshoot", overshoot)
         settling_time = as_number("settling_time", settling_time)
         t = np.linspace(0.0, 0.01, 20001)
-        metrics = analysis.step_metrics(t, reference_loop(Kp, Ti).simulate(t, r=1.0).y, final_value=1.0)
+        y = reference_loop(Kp, Ti).simulate(t, r=1.0).y
+        metrics = analysis.step_metrics(t, y, final_value=1.0)
         check.require(not (abs(overshoot - metrics.overshoot / 100.0) < 0.003),
                       f"overshoot = {overshoot:.3g}: give it in %, not as a fraction.")
         check.require(not (abs(overshoot - (100.0 + metrics.overshoot)) < 0.3),
                       f"overshoot = {overshoot:.3g} %: that is the peak in % of the final value; the overshoot "
                       "is how far the peak goes beyond it.")
-        check.require(abs(overshoot - metrics.overshoot) <= 0.3,
+        for wrong, hint in ((overshoot_of(0.7), "that is the overshoot of ζ = 0.7, not of your response"),
+                            (4.7, "that is the slide's number; measure your response")):
+            check.require(not (abs(overshoot - wrong) < 0.05 and abs(metrics.overshoot - wrong) > 0.15),
+                          f"overshoot = {overshoot:.3g} %: {hint}.")
+        check.require(abs(overshoot - metrics.overshoot) <= 0.1,
                       f"overshoot = {overshoot:.3g} % is not that of your response: (peak − final value) / final "
                       "value, in %.")
-        check.require(not (abs(settling_time / 1000.0 - metrics.settling_time) < 0.05 * metrics.settling_time),
+        target = metrics.settling_time
+
+        def near(value: float) -> bool:
+            return abs(settling_time - value) <= 0.03 * target
+
+        check.require(not near(1000.0 * target) and not abs(settling_time / 1000.0 - target) < 0.05 * target,
                       f"settling_time = {settling_time:.3g}: that looks like milliseconds; give it in s.")
-        check.require(abs(settling_time - metrics.settling_time) <= 0.05 * metrics.settling_time,
+        sigma = 1.0 / (2.0 * TASK.tuning().T_sigma)
+        for band, name in ((0.05, "±5 %"), (0.01, "±1 %")):
+            other = analysis.step_metrics(t, y, final_value=1.0, settling_band=band).settling_time
+            check.require(not (near(other) and not near(target)),
+                          f"settling_time = {settling_time:.3g} s is the settling time into the {name} band; "
+                          "the task asks for ±2 %.")
+        for estimate, name in ((4.6 / sigma, "4.6/σ"), (4.0 / sigma, "4/σ")):
+            check.require(not (near(estimate) and not near(target)),
+                          f"settling_time = {settling_time:.3g} s is the estimate {name} of the second-order "
+                          "approximation; read the settling time from your response.")
+        check.require(abs(settling_time - target) <= 0.05 * target,
                       f"settling_time = {settling_time:.3g} s is not when your response enters the ±2 % band "
                       "around its final value for good (the last time it is outside the band).")
         check.passed(f"{overshoot:.2f} % overshoot (the magnitude optimum's e^(−π) = 4.3 %), settled in "
