@@ -493,6 +493,10 @@ plt.show()
 #   the shaded region — the controller's two zeros lie right next to it and nearly cancel it. The region
 #   speaks of **dominant** poles; a pole with a zero beside it does not dominate;
 # - lower $T_i$ until the loop goes unstable; set $T_d = 0$ for PI.
+#
+# **Place the zeros with the pointer**, as in MATLAB's `sisotool`: drag a controller zero ○ on the pole map and
+# $T_i$ and $T_d$ follow (a PID has two zeros: a real pair or a complex pair, which moves mirrored; with
+# $T_d = 0$ the PI's single zero sits at $-1/T_i$, and dragging it off the axis turns on the derivative).
 
 # %% tags=["nbval-ignore-output"]
 process_with_load = control.ss(process.A, np.hstack([process.B, process.B]), process.C, [[0.0, 0.0]],
@@ -542,6 +546,32 @@ def pid_frame(Kp, Ti, Td, ratio, overshoot_max, settling_max):
     return frame
 
 
+def pid_zeros(values) -> np.ndarray:
+    """The PID's zeros for the slider values, the upper one of a pair first (NaN where there is none)."""
+    Ti, Td, N = values["Ti"], values["Td"], values["ratio"]
+    if Td == 0:
+        return np.array([-1.0 / Ti, np.nan])
+    zeros = np.roots([Td * (1 + 1 / N), 1 + Td / (N * Ti), 1 / Ti])
+    return zeros[np.argsort(-zeros.imag)]
+
+
+def place_zero(index):
+    """What dragging zero ``index`` to ``s`` does: T_i and T_d with the zeros at s (and its partner)."""
+    def move(s, values):
+        other = pid_zeros(values)[1 - index]
+        s = complex(min(s.real, -0.02), s.imag)              # zeros in the right half-plane need T_i < 0
+        if s.imag == 0 and np.isnan(other):                   # PI: one real zero at -1/T_i
+            return {"Ti": -1.0 / s.real}
+        zeros = (s, s.conjugate()) if s.imag != 0 else (s.real, other.real)
+        total, product = float(np.real(sum(zeros))), float(np.real(zeros[0] * zeros[1]))
+        c, N = 1 + 1 / values["ratio"], values["ratio"]
+        # c T_d s^2 + (1 + T_d / (N T_i)) s + 1/T_i with these zeros: a quadratic in T_d
+        discriminant = (total * c) ** 2 - 4 * product * c / N
+        Td = (-total * c - np.sqrt(max(discriminant, 0.0))) / (2 * product * c / N)
+        return {"Td": Td, "Ti": 1.0 / (product * Td * c)}
+    return move
+
+
 pid_explorer = widgets.Explorer(
     pid_frame,
     {"Kp": widgets.Param(0.1, 10.0, 2.5, scale="log", label="K_p"),
@@ -555,9 +585,13 @@ pid_explorer = widgets.Explorer(
       widgets.BodePanel(["L"], loop=True, title="loop transfer L = C·G")],
      [widgets.CurvesPanel([widgets.Curve("S", "|S|"), widgets.Curve("T", "|T|")], "magnitude", "dB",
                           xlabel="frequency ω in rad/s", xscale="log", include=(0.0,), title="sensitivities"),
-      widgets.PoleZeroPanel(title="poles ×, controller zeros ○, plant grey (Re s > −6)",
-                            reference_label="plant")]],
-    title="PID control of 1/(s+1)³", figsize=(10.0, 6.6))
+      pid_zero_map := widgets.PoleZeroPanel(title="poles ×, controller zeros ○, plant grey (Re s > −6)",
+                                            reference_label="plant")]],
+    title="PID control of 1/(s+1)³", figsize=(10.0, 6.6),
+    pointer=[widgets.DragPoints(pid_zero_map, [
+        widgets.Handle(f"PID zero {k + 1}", lambda values, k=k: pid_zeros(values)[k], place_zero(k))
+        for k in (0, 1)])],
+    pointer_hint="Drag the controller's zeros ○ on the pole map: T_i and T_d follow (or use the sliders).")
 pid_explorer
 
 # %% [markdown]

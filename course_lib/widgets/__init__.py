@@ -19,10 +19,13 @@ figure (:mod:`.live`) together. The course's kinds (:mod:`.explorers`):
 
 Panels: :class:`TimePanel`, :class:`BodePanel`, :class:`NyquistPanel`,
 :class:`PoleZeroPanel` (with a :class:`SpecRegion`), :class:`RootLocusPanel`,
-:class:`CurvesPanel`. ``docs/maintainers.md`` shows how to build a new kind.
+:class:`CurvesPanel`. Pointer tools (:mod:`.pointer`): :class:`DragPoints` (drag poles tied to
+parameters), :class:`PickGain` (pick a gain on a root locus). ``docs/maintainers.md`` shows how to
+build a new kind.
 """
 
 from .base import Choice, Explorer, Frame, Param, Verdict, fmt, verdict_of_stability
+from .pointer import DragPoints, Handle, PickGain
 from .explorers import LoopFrames, SystemFrames, curve_explorer, loop_explorer, system_explorer
 from .panels import (BodePanel, Curve, CurvesPanel, FrequencyData, LocusData, NyquistPanel, Panel, PoleZeroData,
                      PoleZeroPanel, RootLocusPanel, SpecRegion, TimeData, TimePanel)
@@ -32,4 +35,5 @@ __all__ = [
     "loop_explorer", "system_explorer", "curve_explorer", "LoopFrames", "SystemFrames",
     "Curve", "Panel", "TimePanel", "TimeData", "BodePanel", "NyquistPanel", "FrequencyData",
     "PoleZeroPanel", "PoleZeroData", "SpecRegion", "RootLocusPanel", "LocusData", "CurvesPanel",
+    "Handle", "DragPoints", "PickGain",
 ]

@@ -285,6 +285,12 @@ class Explorer:
         ``renderer(figure, moving)`` returns an object with ``widget`` and
         ``render()``; the default is :class:`~course_lib.widgets.live.LiveFigure`
         (the benchmark passes a whole-figure redraw for comparison).
+    pointer : sequence of tools, optional
+        What the pointer does on the figure (:mod:`~course_lib.widgets.pointer`): drag markers tied to
+        parameters (:class:`~course_lib.widgets.pointer.DragPoints`), pick a gain on a root locus
+        (:class:`~course_lib.widgets.pointer.PickGain`). The sliders follow.
+    pointer_hint : str, optional
+        The line under the sliders that says how to use the pointer.
 
     Attributes
     ----------
@@ -302,11 +308,14 @@ class Explorer:
         frame, drawing the panels, rendering and encoding the image.
     widget : ipywidgets.VBox
         The whole explorer; displaying the explorer displays it.
+    pointer : PointerInput or None
+        The pointer's router, when there are pointer tools (``pointer.handle(event)`` takes a browser event).
     """
 
     def __init__(self, frames: Callable[..., Frame], params: Mapping, panels, *, title: str = "",
                  columns: int | None = None, figsize: tuple[float, float] | None = None,
-                 readout_columns: int = 3, renderer: Callable | None = None):
+                 readout_columns: int = 3, renderer: Callable | None = None, pointer=(),
+                 pointer_hint: str | None = None):
         if not callable(frames):
             raise ValueError("frames must be a function of the parameters that returns a widgets.Frame.")
         if not params:
@@ -320,11 +329,20 @@ class Explorer:
         self.panels = [panel for column in self._layout for panel in column]
         self.sliders = {name: p.slider(name) for name, p in self.params.items()}
         self._readout_html = ipw.HTML()
+        self._holding = False
+        self._pointer_tools = tuple(pointer)
         self._build_figure(figsize, renderer or LiveFigure)
+        self.pointer = None
+        if self._pointer_tools:
+            from .pointer import PointerInput
+
+            self.pointer = PointerInput(self, self._pointer_tools, pointer_hint)
+            self.pointer.attach(self._live.widget)
         for slider in self.sliders.values():
             slider.observe(self._on_change, names="value")
         header = [ipw.HTML(f"<b>{html.escape(self.title)}</b>")] if self.title else []
-        controls = ipw.VBox(list(self.sliders.values()), layout=ipw.Layout(margin="0 24px 0 0"))
+        pointer_rows = [self.pointer.note, ipw.HTML(POINTER_STYLE)] if self.pointer else []
+        controls = ipw.VBox(list(self.sliders.values()) + pointer_rows, layout=ipw.Layout(margin="0 24px 0 0"))
         top = ipw.HBox([controls, self._readout_html], layout=ipw.Layout(flex_flow="row wrap"))
         self.widget = ipw.VBox(header + [top, self._live.widget])
         if any(panel.needs_geometry for panel in self.panels) and hasattr(self._live, "settle_layout"):
@@ -356,6 +374,8 @@ class Explorer:
                 axes = [self.figure.add_subplot(cells[row + i, 0]) for i in range(len(panel.heights))]
                 moving += panel.build(axes)
                 row += len(panel.heights)
+        for tool in self._pointer_tools:
+            moving += tool.build()
         first_axes = self.panels[0].axes[0]
         self.banner = first_axes.text(
             0.5, 0.5, "", transform=first_axes.transAxes, ha="center", va="center", fontsize=11,
@@ -396,6 +416,8 @@ class Explorer:
         self.banner.set_text(_short(frame.banner))
         self.banner.set_visible(bool(frame.banner))
         self.frame = frame
+        if getattr(self, "pointer", None) is not None:
+            self.pointer.after_frame(frame)
         self._readout_html.value = readout_table(frame.readouts, self._readout_columns)
         t2 = time.perf_counter()
         if render:
@@ -407,14 +429,27 @@ class Explorer:
                         "total": t3 - t0}
 
     def _on_change(self, _change) -> None:
-        self.update()
+        if not self._holding:
+            self.update()
 
     def set(self, **values) -> None:
-        """Move sliders to ``values`` (by parameter name), as a student would."""
-        for name, value in values.items():
-            if name not in self.sliders:
-                raise ValueError(f"No slider named {name!r}; the sliders are {list(self.sliders)}.")
-            self.sliders[name].value = value
+        """Move sliders to ``values`` (by parameter name), as a student would; one frame for all of them."""
+        unknown = [name for name in values if name not in self.sliders]
+        if unknown:
+            raise ValueError(f"No slider named {unknown[0]!r}; the sliders are {list(self.sliders)}.")
+        before = self.values
+        self._holding = True
+        try:
+            for name, value in values.items():
+                self.sliders[name].value = value
+        finally:
+            self._holding = False
+        if self.values != before:
+            self.update()
+
+    def render(self) -> None:
+        """Draw the figure again without a new frame (a hover ring that appeared or went)."""
+        self._live.render()
 
     # -- what the student sees -----------------------------------------------------------
 
@@ -441,6 +476,10 @@ class Explorer:
     def _ipython_display_(self):
         from IPython.display import display
         display(self.widget)
+
+
+#: The pointer over a figure that takes drags shows a crosshair.
+POINTER_STYLE = "<style>.course-lab-pointer { cursor: crosshair; }</style>"
 
 
 def shown_limits(ax, axis: str, drawn: bool):

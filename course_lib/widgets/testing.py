@@ -5,6 +5,8 @@
 - :func:`random_position` — a random value of a slider or a choice
 - :func:`sweep` — move every slider through its positions, one at a time
 - :func:`random_settings` — random values for all sliders at once
+- :func:`pointer_targets` — where on the image the pointer can take hold (markers, the locus)
+- :func:`drag` — a press, moves and a release on the image, as the browser sends them
 """
 
 from __future__ import annotations
@@ -16,7 +18,8 @@ import numpy as np
 
 from .base import Explorer
 
-__all__ = ["find_explorers", "slider_positions", "random_position", "sweep", "random_settings", "time_moves"]
+__all__ = ["find_explorers", "slider_positions", "random_position", "sweep", "random_settings", "time_moves",
+           "pointer_targets", "drag"]
 
 
 def find_explorers() -> list[Explorer]:
@@ -85,3 +88,38 @@ def time_moves(explorer: Explorer, move: Callable[[str, float], None], count: in
             times.append(time.perf_counter() - t0)
         explorer.set(**{name: start})
     return times
+
+
+def pointer_targets(explorer: Explorer) -> list[tuple[float, float]]:
+    """Image pixels (origin top left) where the explorer's pointer tools take hold.
+
+    For :class:`~course_lib.widgets.pointer.DragPoints` each handle's marker; for
+    :class:`~course_lib.widgets.pointer.PickGain` the closed-loop pole at the current gain
+    with the largest imaginary part.
+    """
+    from .pointer import DragPoints, PickGain, data_to_pixel
+
+    targets = []
+    if explorer.pointer is None:
+        return targets
+    values = explorer.values
+    for tool in explorer.pointer.tools:
+        if isinstance(tool, DragPoints):
+            for handle in tool.handles:
+                s = complex(handle.position(values))
+                targets.append(data_to_pixel(tool.ax, s.real, s.imag))
+        elif isinstance(tool, PickGain):
+            poles = np.atleast_1d(explorer.frame.get(tool.panel.key).poles)
+            s = poles[np.argmax(poles.imag)]
+            targets.append(data_to_pixel(tool.ax, s.real, s.imag))
+    return targets
+
+
+def drag(explorer: Explorer, start: tuple[float, float], moves, release: bool = True) -> None:
+    """Press at image pixel ``start``, move through the pixels ``moves``, release: the events a browser sends."""
+    x, y = start
+    explorer.pointer.handle({"type": "mousedown", "dataX": x, "dataY": y, "buttons": 1})
+    for x, y in moves:
+        explorer.pointer.handle({"type": "mousemove", "dataX": x, "dataY": y, "buttons": 1})
+    if release:
+        explorer.pointer.handle({"type": "mouseup", "dataX": x, "dataY": y, "buttons": 0})

@@ -1,0 +1,388 @@
+"""Pointer input on an explorer's figure: drag poles in the s-plane, pick a gain on a root locus.
+
+The figure is an image in the browser (:class:`~course_lib.widgets.live.LiveFigure`). The browser
+reports where the pointer is in the image's own pixels (ipyevents' ``dataX``/``dataY``, which account
+for the image being shown smaller or larger); :func:`pixel_to_data` turns that into data coordinates of
+an axes with the transform matplotlib laid the figure out with. A *tool* decides what a press and a drag
+mean on its panel and answers with parameter values; the explorer moves its sliders to them, so sliders
+and markers always agree, and the keyboard keeps working on the sliders.
+
+- :class:`DragPoints` — markers tied to parameters (a desired pole, a pole pair dragged with its
+  conjugate mirrored, a real pole kept on the real axis);
+- :class:`PickGain` — a press or drag near a root locus picks the gain whose closed-loop pole is nearest.
+
+Moves are throttled in the browser (only the latest position is sent, at most every ``wait`` ms, and the
+wait adapts to how long a frame takes), so the kernel never falls behind the pointer.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["pixel_to_data", "data_to_pixel", "Handle", "DragPoints", "PickGain", "PointerInput"]
+
+
+def pixel_to_data(ax, x: float, y: float) -> tuple[float, float]:
+    """Data coordinates of ``ax`` at image pixel ``(x, y)`` (origin top left, as the browser counts).
+
+    Log axes are handled by the axes' own transform.
+    """
+    height = ax.figure.bbox.height
+    data = ax.transData.inverted().transform((float(x), height - float(y)))
+    return float(data[0]), float(data[1])
+
+
+def data_to_pixel(ax, x: float, y: float) -> tuple[float, float]:
+    """Image pixel (origin top left) of the data point ``(x, y)`` of ``ax``: the inverse of :func:`pixel_to_data`."""
+    display = ax.transData.transform((float(x), float(y)))
+    return float(display[0]), float(ax.figure.bbox.height - display[1])
+
+
+def _inside(ax, x: float, y: float) -> bool:
+    return bool(ax.bbox.contains(float(x), ax.figure.bbox.height - float(y)))
+
+
+@dataclass(frozen=True)
+class Handle:
+    """A draggable point of the s-plane, tied to the explorer's parameters.
+
+    Parameters
+    ----------
+    label : str
+        What it is, for notes and tests ("closed-loop pair", "observer pole").
+    position : callable
+        ``position(values) -> complex``: where the marker is for the parameter values (for a pair,
+        the pole with the positive imaginary part).
+    move : callable
+        ``move(s, values) -> dict``: the parameter values that put the marker at ``s`` (a complex
+        number; for a pair, with ``imag >= 0``).
+    pair : bool, optional
+        A complex pair: grabbed at either pole, dragged with the conjugate mirrored.
+    real : bool, optional
+        A real pole with no partner: it stays on the real axis, and a drag off the axis says so.
+    """
+
+    label: str
+    position: Callable[[dict], complex]
+    move: Callable[[complex, dict], dict]
+    pair: bool = False
+    real: bool = False
+
+
+class _Tool:
+    """A tool acts on the axes of one panel; it draws a ring around what the pointer holds or hovers."""
+
+    radius = 14.0                                   # image pixels around a marker that grab it
+    hint = "Drag the markers on the plot"
+
+    def __init__(self, panel, axes_index: int = 0):
+        self.panel = panel
+        self.axes_index = int(axes_index)
+        self.ring = None
+
+    @property
+    def ax(self):
+        return self.panel.axes[self.axes_index]
+
+    def build(self) -> list:
+        """Create the ring artist (after the panel is built); returns it for the live figure's moving artists."""
+        self.ring, = self.ax.plot([], [], "o", markersize=17, markerfacecolor="none", markeredgecolor="#1565c0",
+                                  markeredgewidth=2.0, alpha=0.85, zorder=9)
+        return [self.ring]
+
+    def show_ring(self, points, dragging: bool) -> None:
+        points = np.atleast_1d(np.asarray(points, dtype=complex))
+        self.ring.set_data(points.real, points.imag)
+        self.ring.set_markeredgewidth(3.0 if dragging else 1.6)
+
+    def hide_ring(self) -> None:
+        self.ring.set_data([], [])
+
+    def contains(self, x: float, y: float) -> bool:
+        return _inside(self.ax, x, y)
+
+    def clamp(self, x: float, y: float) -> tuple[float, float, bool]:
+        """``(x, y)`` moved inside the axes frame (a few pixels in), and whether it had to be."""
+        height = self.ax.figure.bbox.height
+        box = self.ax.bbox
+        inner_x = float(np.clip(x, box.x0 + 3, box.x1 - 3))
+        inner_y = float(np.clip(y, height - box.y1 + 3, height - box.y0 - 3))
+        return inner_x, inner_y, (inner_x, inner_y) != (float(x), float(y))
+
+
+class DragPoints(_Tool):
+    """Drag markers of a pole–zero panel; each :class:`Handle` maps a position to parameter values.
+
+    Parameters
+    ----------
+    panel : Panel
+        The panel whose axes the markers are on (a :class:`~course_lib.widgets.panels.PoleZeroPanel`).
+    handles : sequence of Handle
+        The draggable points.
+    """
+
+    def __init__(self, panel, handles: Sequence[Handle]):
+        super().__init__(panel)
+        self.handles = tuple(handles)
+        if not self.handles:
+            raise ValueError("DragPoints needs at least one Handle.")
+
+    def points(self, handle: Handle, values: dict) -> np.ndarray:
+        """Where ``handle``'s marker(s) are for ``values``."""
+        s = complex(handle.position(values))
+        return np.array([s, s.conjugate()]) if handle.pair else np.array([s])
+
+    def hit(self, x: float, y: float, values: dict) -> int | None:
+        """The handle under image pixel ``(x, y)``, or None."""
+        best, best_distance = None, self.radius
+        for index, handle in enumerate(self.handles):
+            for s in self.points(handle, values):
+                px, py = data_to_pixel(self.ax, s.real, s.imag)
+                distance = float(np.hypot(px - x, py - y))
+                if distance <= best_distance:
+                    best, best_distance = index, distance
+        return best
+
+    def drag(self, grab: int, x: float, y: float, values: dict) -> tuple[dict, str]:
+        """Parameter values for ``handle[grab]`` moved to image pixel ``(x, y)``, and a note (or "")."""
+        handle = self.handles[grab]
+        x, y, outside = self.clamp(x, y)
+        x_data, y_data = pixel_to_data(self.ax, x, y)
+        note = "at the edge of the plot" if outside else ""
+        if handle.real:
+            _, y_axis = data_to_pixel(self.ax, x_data, 0.0)
+            if abs(y - y_axis) > self.radius:
+                note = f"the {handle.label} is real (it has no partner): it stays on the real axis"
+            y_data = 0.0
+        elif handle.pair:
+            y_data = abs(y_data)                 # the lower pole drags the upper one, mirrored
+        else:
+            _, y_axis = data_to_pixel(self.ax, x_data, 0.0)
+            if abs(y - y_axis) <= 0.5 * self.radius:
+                y_data = 0.0                     # near the real axis is on it: real points stay reachable
+        return dict(handle.move(complex(x_data, y_data), values)), note
+
+    def rings(self, grab: int, values: dict) -> np.ndarray:
+        return self.points(self.handles[grab], values)
+
+
+class PickGain(_Tool):
+    """Press or drag near a root locus to pick the gain whose closed-loop pole is nearest the pointer.
+
+    Parameters
+    ----------
+    panel : Panel
+        The :class:`~course_lib.widgets.panels.RootLocusPanel` (its frame data gives the locus).
+    param : str
+        The gain's parameter name.
+    radius : float, optional
+        How near the locus (image pixels) a press must be.
+    """
+
+    hint = "Press or drag near the locus to pick the gain"
+
+    def __init__(self, panel, param: str, radius: float = 30.0):
+        super().__init__(panel)
+        self.param = param
+        self.radius = float(radius)
+        self.locus = None                         # set from each frame's LocusData
+
+    def hit(self, x: float, y: float, values: dict) -> int | None:
+        return 0 if self._nearest(x, y)[1] <= self.radius else None
+
+    def _nearest(self, x: float, y: float) -> tuple[float, float]:
+        """The gain whose pole is nearest image pixel ``(x, y)`` (interpolated along the branch), and the distance in pixels."""
+        if self.locus is None:
+            return float("nan"), float("inf")
+        branches = self.locus.branches
+        finite = np.isfinite(branches)
+        display = self.ax.transData.transform(np.column_stack([np.where(finite, branches.real, 0.0).ravel(),
+                                                               np.where(finite, branches.imag, 0.0).ravel()]))
+        height = self.ax.figure.bbox.height
+        px = display[:, 0].reshape(branches.shape)
+        py = (height - display[:, 1]).reshape(branches.shape)
+        distance = np.where(finite, np.hypot(px - x, py - y), np.inf)
+        row, column = np.unravel_index(int(np.argmin(distance)), distance.shape)
+        gains = self.locus.gains
+        best_gain, best_distance = float(gains[row]), float(distance[row, column])
+        # Refine on the segments to the neighbouring gains: the locus is sampled, the pointer is not.
+        for other in (row - 1, row + 1):
+            if 0 <= other < gains.size and np.isfinite(distance[other, column]):
+                a = np.array([px[row, column], py[row, column]])
+                b = np.array([px[other, column], py[other, column]])
+                span = b - a
+                length = float(span @ span)
+                if length == 0.0:
+                    continue
+                fraction = float(np.clip((np.array([x, y]) - a) @ span / length, 0.0, 1.0))
+                gap = float(np.hypot(*(a + fraction * span - np.array([x, y]))))
+                if gap < best_distance:
+                    best_distance = gap
+                    best_gain = float(gains[row] + fraction * (gains[other] - gains[row]))
+        return best_gain, best_distance
+
+    def drag(self, grab: int, x: float, y: float, values: dict) -> tuple[dict, str]:
+        gain, distance = self._nearest(x, y)
+        if not np.isfinite(gain):
+            return {}, "the locus is not drawn yet"
+        note = "" if distance <= 3 * self.radius else "far from the locus: the gain of its nearest point"
+        return {self.param: gain}, note
+
+    def rings(self, grab: int, values: dict) -> np.ndarray:
+        return np.zeros(0, dtype=complex)
+
+
+class PointerInput:
+    """Route pointer events of an explorer's figure to its tools, and their answers to its sliders.
+
+    Made by :class:`~course_lib.widgets.base.Explorer` when it is given ``pointer=`` tools. Events are
+    dictionaries as ipyevents sends them (``type``, ``dataX``, ``dataY``); tests send the same.
+
+    Attributes
+    ----------
+    note : ipywidgets.HTML
+        One line under the sliders: how to use the pointer, or why a drag stopped where it did.
+    move_times : collections.deque
+        Seconds the last pointer moves took, compute and redraw (for the benchmark and the wait).
+    """
+
+    def __init__(self, explorer, tools, hint: str | None = None):
+        import ipywidgets as ipw
+
+        self.explorer = explorer
+        self.tools = tuple(tools)
+        self.hint = hint or "; ".join(dict.fromkeys(tool.hint for tool in self.tools)) + " (or use the sliders)."
+        self.note = ipw.HTML(self._note_html(""))
+        self.grab: tuple[_Tool, int] | None = None
+        self.hover: tuple[_Tool, int] | None = None
+        self.move_times = deque(maxlen=15)
+        self.events = []
+        self._held_limits = None
+        self._wait_ms = 25
+
+    def attach(self, image) -> None:
+        """Listen to the browser's pointer events on the ``image`` widget (needs ipyevents)."""
+        try:
+            from ipyevents import Event
+        except ImportError:                       # no pointer, the sliders still work
+            self.note.value = self._note_html("")
+            return
+        self.events = [
+            Event(source=image, watched_events=["mousedown", "mouseup", "mouseleave"],
+                  xy_coordinate_system="data", prevent_default_action=True),
+            Event(source=image, watched_events=["mousemove"], xy_coordinate_system="data",
+                  throttle_or_debounce="throttle", wait=self._wait_ms),
+        ]
+        for event in self.events:
+            event.on_dom_event(self.handle)
+        image.add_class("course-lab-pointer")
+
+    def _note_html(self, text: str) -> str:
+        shown = text or self.hint
+        color = "#ef6c00" if text else "#555"
+        return f"<span style='font-size:0.9em;color:{color}'>{shown}</span>"
+
+    def _tool_at(self, x: float, y: float):
+        values = self.explorer.values
+        for tool in self.tools:
+            if tool.contains(x, y):
+                index = tool.hit(x, y, values)
+                if index is not None:
+                    return tool, index
+        return None
+
+    def handle(self, event: dict) -> None:
+        """Act on one pointer event: ``{"type": "mousedown" | "mousemove" | "mouseup" | "mouseleave", "dataX", "dataY"}``."""
+        kind = event.get("type")
+        x, y = event.get("dataX"), event.get("dataY")
+        if kind in ("mouseup", "mouseleave"):
+            if self.grab is not None:
+                self._release()
+            return
+        if x is None or y is None:
+            return
+        x, y = float(x), float(y)
+        if kind == "mousedown":
+            self.grab = self._tool_at(x, y)
+            if self.grab is not None:
+                ax = self.grab[0].ax
+                self._held_limits = (ax.get_xlim(), ax.get_ylim())
+                self._drag_to(x, y)
+            return
+        if kind == "mousemove":
+            if self.grab is not None and event.get("buttons", 1) == 0:
+                self._release()                    # released outside the figure
+            if self.grab is not None:
+                self._drag_to(x, y)
+            else:
+                hover = self._tool_at(x, y)
+                if hover != self.hover:
+                    self.hover = hover
+                    self._refresh_rings()
+                    self.explorer.render()
+
+    def _release(self) -> None:
+        """End a drag: the view of the panel may follow its data again."""
+        self.grab = None
+        self._held_limits = None
+        self.explorer.update()
+
+    def _drag_to(self, x: float, y: float) -> None:
+        import time
+
+        start = time.perf_counter()
+        tool, index = self.grab
+        values, note = tool.drag(index, x, y, self.explorer.values)
+        values = {name: value for name, value in values.items() if name in self.explorer.sliders}
+        wanted = dict(values)
+        self.explorer.set(**values)
+        clamped = [name for name, value in wanted.items()
+                   if abs(float(self.explorer.values[name]) - float(value)) > 1e-9 * max(1.0, abs(float(value)))]
+        if clamped and not note:
+            labels = ", ".join(self.explorer.params[name].label or name for name in clamped)
+            note = f"stopped at the end of the slider range ({labels})"
+        self.note.value = self._note_html(note)
+        self.move_times.append(time.perf_counter() - start)
+        self._adapt_wait()
+
+    def _adapt_wait(self) -> None:
+        """Let the browser send moves no faster than the kernel draws them (the last position always comes)."""
+        if not self.events or len(self.move_times) < 5:
+            return
+        wait = int(np.clip(1.3e3 * float(np.median(self.move_times)), 20, 200))
+        if abs(wait - self._wait_ms) > 0.25 * self._wait_ms:
+            self._wait_ms = wait
+            self.events[1].wait = wait
+
+    def _refresh_rings(self) -> None:
+        values = self.explorer.values
+        for tool in self.tools:
+            held = self.grab if self.grab is not None and self.grab[0] is tool else None
+            hovered = self.hover if self.hover is not None and self.hover[0] is tool else None
+            if held is not None:
+                tool.show_ring(tool.rings(held[1], values), dragging=True)
+            elif hovered is not None:
+                tool.show_ring(tool.rings(hovered[1], values), dragging=False)
+            else:
+                tool.hide_ring()
+
+    def after_frame(self, frame) -> None:
+        """Keep the tools current with a new frame: the locus they pick on, the rings on the markers.
+
+        While a drag lasts, the dragged panel keeps the view it had when it was grabbed: a pixel must
+        mean the same point of the plane from the press to the release, or the marker would run away
+        from the pointer.
+        """
+        for tool in self.tools:
+            if isinstance(tool, PickGain):
+                data = frame.get(tool.panel.key)
+                tool.locus = getattr(data, "locus", None)
+        if self.grab is not None and self._held_limits is not None:
+            ax = self.grab[0].ax
+            ax.set_xlim(*self._held_limits[0])
+            ax.set_ylim(*self._held_limits[1])
+        self._refresh_rings()

@@ -1,0 +1,197 @@
+"""Pointer input on the explorers: pixel <-> data, dragging handles, picking a gain on a root locus."""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+
+from course_lib import analysis, loops, sim, widgets
+from course_lib.widgets.pointer import data_to_pixel, pixel_to_data
+from course_lib.widgets.testing import drag, pointer_targets, sweep
+
+
+def drawn_axes(xscale="linear", yscale="linear", size=(6.0, 4.0)):
+    figure = Figure(figsize=size, dpi=100)
+    ax = figure.add_subplot()
+    ax.set_xscale(xscale)
+    ax.set_yscale(yscale)
+    ax.set_xlim(1e-2 if xscale == "log" else -5.0, 1e2 if xscale == "log" else 1.0)
+    ax.set_ylim(1e-3 if yscale == "log" else -3.0, 1e1 if yscale == "log" else 3.0)
+    figure.canvas.draw()
+    return ax
+
+
+class TestPixelMapping:
+    @pytest.mark.parametrize("xscale, yscale", [("linear", "linear"), ("log", "linear"), ("log", "log")])
+    def test_pixels_and_data_are_inverse(self, xscale, yscale):
+        ax = drawn_axes(xscale, yscale)
+        for x, y in [(0.5, 0.01), (3.0, 2.0), (20.0, 5.0)] if xscale == "log" else [(-4.0, -2.5), (0.0, 0.0), (0.7, 2.9)]:
+            assert pixel_to_data(ax, *data_to_pixel(ax, x, y)) == pytest.approx((x, y), rel=1e-9, abs=1e-9)
+
+    def test_the_origin_is_top_left_as_in_the_browser(self):
+        ax = drawn_axes()
+        (_, y_bottom), (_, y_top) = data_to_pixel(ax, 0.0, -3.0), data_to_pixel(ax, 0.0, 3.0)
+        assert y_top < y_bottom
+        x_left, _ = data_to_pixel(ax, -5.0, 0.0)
+        assert x_left == pytest.approx(ax.bbox.x0)
+
+    def test_a_log_axis_maps_decades_to_equal_distances(self):
+        ax = drawn_axes("log", "linear")
+        xs = [data_to_pixel(ax, x, 0.0)[0] for x in (0.1, 1.0, 10.0)]
+        assert xs[1] - xs[0] == pytest.approx(xs[2] - xs[1])
+
+    def test_a_resized_figure_maps_with_its_new_size(self):
+        ax = drawn_axes()
+        before = data_to_pixel(ax, 0.5, 1.0)
+        ax.figure.set_size_inches(9.0, 6.0)
+        ax.figure.canvas.draw()
+        after = data_to_pixel(ax, 0.5, 1.0)
+        assert after != pytest.approx(before)
+        assert pixel_to_data(ax, *after) == pytest.approx((0.5, 1.0))
+        assert after[0] / ax.figure.bbox.width == pytest.approx(before[0] / 600.0, rel=0.05)
+
+
+def pole_placement_explorer():
+    """Desired closed-loop pair -sigma ± j omega and a real pole -p of a triple integrator, as sliders."""
+    t = sim.time_grid(8.0, 401)
+
+    def frame(sigma, omega, p):
+        poles = np.array([-sigma + 1j * omega, -sigma - 1j * omega, -p])
+        return widgets.Frame({"poles": widgets.PoleZeroData(poles)}, {"poles": analysis.format_poles(poles)})
+
+    panel = widgets.PoleZeroPanel(equal=True)
+    pair = widgets.Handle("closed-loop pair", lambda v: complex(-v["sigma"], v["omega"]),
+                          lambda s, v: {"sigma": -s.real, "omega": s.imag}, pair=True)
+    real = widgets.Handle("real pole", lambda v: complex(-v["p"], 0.0), lambda s, v: {"p": -s.real}, real=True)
+    explorer = widgets.Explorer(frame, {"sigma": widgets.Param(0.2, 4.0, 1.0), "omega": widgets.Param(0.0, 3.0, 1.0),
+                                        "p": widgets.Param(0.2, 6.0, 3.0)},
+                                [panel], pointer=[widgets.DragPoints(panel, [pair, real])])
+    return explorer, panel.axes[0], t
+
+
+class TestDragPoints:
+    def test_a_pair_follows_the_pointer_and_its_sliders_follow(self):
+        explorer, ax, _ = pole_placement_explorer()
+        start = pointer_targets(explorer)[0]
+        goal = data_to_pixel(ax, -1.5, 1.3)
+        drag(explorer, start, np.linspace(start, goal, 6)[1:])
+        assert explorer.values["sigma"] == pytest.approx(1.5, rel=1e-6)
+        assert explorer.values["omega"] == pytest.approx(1.3, rel=1e-6)
+        assert explorer.sliders["sigma"].value == pytest.approx(1.5, rel=1e-6)
+
+    def test_the_conjugate_drags_the_pair_mirrored(self):
+        explorer, ax, _ = pole_placement_explorer()
+        lower = data_to_pixel(ax, -1.0, -1.0)                     # the conjugate of the pair
+        drag(explorer, lower, [data_to_pixel(ax, -2.0, -0.5)])
+        assert (explorer.values["sigma"], explorer.values["omega"]) == pytest.approx((2.0, 0.5), rel=1e-6)
+        poles = explorer.frame["poles"].poles
+        assert np.sort_complex(poles[:2]) == pytest.approx(np.sort_complex([-2 + 0.5j, -2 - 0.5j]))
+
+    def test_a_real_pole_stays_on_the_real_axis_and_says_why(self):
+        explorer, ax, _ = pole_placement_explorer()
+        start = data_to_pixel(ax, -3.0, 0.0)
+        drag(explorer, start, [data_to_pixel(ax, -2.0, 1.0)], release=False)
+        assert explorer.values["p"] == pytest.approx(2.0, rel=1e-6)
+        assert "stays on the real axis" in explorer.pointer.note.value
+        assert explorer.frame["poles"].poles[2].imag == 0.0
+
+    def test_a_drag_past_a_slider_end_stops_there_and_says_so(self):
+        explorer, ax, _ = pole_placement_explorer()
+        drag(explorer, pointer_targets(explorer)[0], [data_to_pixel(ax, -0.01, 1.0)], release=False)
+        assert explorer.values["sigma"] == pytest.approx(0.2)          # the slider's lower end
+        assert "end of the slider range" in explorer.pointer.note.value
+
+    def test_a_drag_past_the_plot_stops_at_its_edge(self):
+        explorer, ax, _ = pole_placement_explorer()
+        x, y = pointer_targets(explorer)[0]
+        drag(explorer, (x, y), [(x - 5000.0, y)], release=False)
+        assert "edge of the plot" in explorer.pointer.note.value
+        assert explorer.values["sigma"] == pytest.approx(min(4.0, -ax.get_xlim()[0]), rel=0.05)
+
+    def test_the_view_holds_while_dragging_and_follows_after_the_release(self):
+        explorer, ax, _ = pole_placement_explorer()
+        held = ax.get_xlim()
+        x, y = pointer_targets(explorer)[1]                             # the real pole at -3
+        drag(explorer, (x, y), [data_to_pixel(ax, held[0] + 0.01, 0.0)], release=False)
+        assert ax.get_xlim() == held
+        explorer.pointer.handle({"type": "mouseup"})
+        assert explorer.pointer.grab is None
+
+    def test_a_press_away_from_the_markers_moves_nothing(self):
+        explorer, ax, _ = pole_placement_explorer()
+        before = explorer.values
+        drag(explorer, data_to_pixel(ax, -0.5, 2.5), [data_to_pixel(ax, -2.0, 0.5)])
+        assert explorer.values == before
+
+    def test_hovering_a_marker_rings_it(self):
+        explorer, ax, _ = pole_placement_explorer()
+        ring = explorer.pointer.tools[0].ring
+        x, y = pointer_targets(explorer)[0]
+        explorer.pointer.handle({"type": "mousemove", "dataX": x + 3, "dataY": y, "buttons": 0})
+        assert len(ring.get_xdata()) == 2                               # both poles of the pair
+        explorer.pointer.handle({"type": "mousemove", "dataX": x + 200, "dataY": y + 200, "buttons": 0})
+        assert len(ring.get_xdata()) == 0
+
+    def test_the_browser_waits_as_long_as_a_frame_takes(self):
+        explorer, ax, _ = pole_placement_explorer()
+        explorer.pointer.events = [None, type("Event", (), {"wait": 25})()]
+        start = pointer_targets(explorer)[0]
+        drag(explorer, start, np.linspace(start, data_to_pixel(ax, -2.0, 2.0), 8)[1:])
+        assert 20 <= explorer.pointer.events[1].wait <= 200
+
+    def test_every_slider_still_works(self):
+        explorer, _, _ = pole_placement_explorer()
+        assert all(changed for _, _, changed in sweep(explorer))
+
+
+def root_locus_explorer():
+    plant = control.ss(control.tf([1.0], [1.0, 3.0, 2.0, 0.0]), inputs="u", outputs="y")
+    locus = analysis.root_locus(plant)
+
+    def frame(k):
+        loop = loops.close_loop(plant, control.ss([], [], [], [[k]]))
+        return widgets.Frame({"locus": widgets.LocusData(locus, loop.poles(), k)},
+                             {"closed loop": widgets.verdict_of_stability(loop.stability())})
+
+    panel = widgets.RootLocusPanel()
+    explorer = widgets.Explorer(frame, {"k": widgets.Param(0.1, 20.0, 1.0, scale="log")}, [panel],
+                                pointer=[widgets.PickGain(panel, "k")])
+    return explorer, panel.axes[0]
+
+
+class TestPickGain:
+    def test_a_press_on_the_imaginary_axis_crossing_picks_the_critical_gain(self):
+        # s^3 + 3 s^2 + 2 s + k: the locus crosses at s = j sqrt(2) for k = 6
+        explorer, ax = root_locus_explorer()
+        drag(explorer, data_to_pixel(ax, 0.0, np.sqrt(2.0)), [])
+        assert explorer.values["k"] == pytest.approx(6.0, rel=0.01)
+        assert explorer.readouts["closed loop"].text == "marginally stable"
+
+    def test_dragging_along_a_branch_moves_the_gain_monotonically(self):
+        explorer, ax = root_locus_explorer()
+        path = [data_to_pixel(ax, -0.42 + 0.05 * k, 0.3 + 0.3 * k) for k in range(6)]
+        gains = []
+        explorer.pointer.handle({"type": "mousedown", "dataX": path[0][0], "dataY": path[0][1]})
+        for x, y in path[1:]:
+            explorer.pointer.handle({"type": "mousemove", "dataX": x, "dataY": y, "buttons": 1})
+            gains.append(explorer.values["k"])
+        assert np.all(np.diff(gains) > 0)
+
+    def test_a_press_far_from_the_locus_picks_nothing(self):
+        explorer, ax = root_locus_explorer()
+        before = explorer.values["k"]
+        x0, _ = data_to_pixel(ax, ax.get_xlim()[0], 0.0)
+        drag(explorer, (x0 + 5, ax.bbox.height - ax.bbox.y1 + 5), [])
+        assert explorer.values["k"] == before
+
+
+def test_set_moves_several_sliders_in_one_frame():
+    explorer, _, _ = pole_placement_explorer()
+    frames = []
+    original = explorer.update
+    explorer.update = lambda render=True: (frames.append(1), original(render))
+    explorer.set(sigma=2.0, omega=0.5, p=1.0)
+    assert len(frames) == 1
+    assert explorer.frame.values == {"sigma": 2.0, "omega": 0.5, "p": 1.0}
