@@ -311,3 +311,80 @@ def test_where_the_time_of_a_slider_move_goes(lab_server, browser):
         assert min(parts["to page"]) > -2.0, "the page saw the image before the kernel sent it"
     finally:
         page.close()
+
+
+def _pointer_notebooks() -> list[Path]:
+    """The labs with an explorer that takes pointer input (``pointer=`` in an explorer cell)."""
+    import nbformat
+
+    found = []
+    for notebook in NOTEBOOKS:
+        cells = nbformat.read(LABS / notebook, as_version=4).cells
+        if any(cell.cell_type == "code" and "pointer=[" in cell.source for cell in cells):
+            found.append(notebook)
+    return found
+
+
+POINTER_EXPLORERS = ("import json as _j; from course_lib.widgets.testing import find_explorers as _f, "
+                     "pointer_targets as _p; print(_j.dumps([{'title': e.title, 'targets': _p(e), "
+                     "'values': {k: float(v) for k, v in e.values.items()}} for e in _f() if e.pointer]))")
+
+# Resolve with the milliseconds from the next pointer move over the plot until it shows new pixels.
+ARM_MOVE = """(plot) => {
+    const frame = () => new Promise(resolve => requestAnimationFrame(() => resolve()));
+    const before = plot.src;
+    let moved = null;
+    plot.addEventListener('mousemove', () => { moved = performance.now(); }, {once: true, capture: true});
+    window.__courseLabsMove = (async () => {
+        const armed = performance.now();
+        while (performance.now() - armed < 10000) {
+            await frame();
+            if (moved !== null && plot.src !== before) { await plot.decode(); await frame(); return performance.now() - moved; }
+        }
+        return -1;
+    })();
+}"""
+
+
+@pytest.mark.parametrize("notebook", _pointer_notebooks(), ids=str)
+def test_dragging_on_the_plot_moves_its_sliders_and_redraws(lab_server, browser, notebook):
+    """A real mouse drag on the first draggable target of each pointer explorer (timings printed)."""
+    import json
+
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    try:
+        page.goto(f"{lab_server}/lab/tree/{notebook.as_posix()}?reset", wait_until="domcontentloaded")
+        page.wait_for_selector(NOTEBOOK, timeout=60_000)
+        _run_all_cells(page)
+        explorers = json.loads(page.evaluate(KERNEL_PRINT, POINTER_EXPLORERS))
+        assert explorers, f"{notebook}: no explorer with pointer input was built"
+        timings = []
+        for explorer in explorers:
+            box = page.locator(f"{NOTEBOOK} .jp-OutputArea-output .widget-vbox:has(.noUi-handle)"
+                               f":has({PLOT})").filter(has_text=explorer["title"]).last
+            box.scroll_into_view_if_needed()
+            plot = box.locator(PLOT).first
+            plot.wait_for(state="visible", timeout=30_000)
+            page.wait_for_timeout(300)
+            rect = plot.bounding_box()
+            scale = rect["width"] / page.evaluate("(img) => img.naturalWidth", plot.element_handle())
+            x0, y0 = explorer["targets"][0]
+            x, y = rect["x"] + x0 * scale, rect["y"] + y0 * scale
+            page.mouse.move(x, y)
+            page.mouse.down()
+            for step in range(1, 9):
+                page.evaluate(ARM_MOVE, plot.element_handle())
+                page.mouse.move(x - 3 * step, y - 2 * step)
+                elapsed = page.evaluate("() => window.__courseLabsMove")
+                assert elapsed >= 0, f"{notebook}: the plot did not change within 10 s of a pointer move"
+                timings.append(elapsed / 1e3)
+            page.mouse.up()
+            page.wait_for_timeout(300)
+            after = json.loads(page.evaluate(KERNEL_PRINT, POINTER_EXPLORERS))
+            moved = next(item for item in after if item["title"] == explorer["title"])
+            assert moved["values"] != explorer["values"], f"{notebook}: the drag moved no slider"
+        assert not _errors_shown(page), f"{notebook}: dragging produced an error"
+        print(f"\n{notebook}: pointer move to changed pixels median {1e3 * statistics.median(timings):.0f} ms, "
+              f"max {1e3 * max(timings):.0f} ms over {len(timings)} moves")
+    finally:
+        page.close()
