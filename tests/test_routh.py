@@ -1,0 +1,173 @@
+"""The Routh array and the Nyquist count against the roots: random polynomials, the special cases, symbols."""
+
+import doctest
+
+import control
+import numpy as np
+import pytest
+import sympy
+
+from course_lib import analysis
+from course_lib.analysis import nyquist, routh
+
+
+def roots_right_and_on_axis(coefficients, tol=1e-6):
+    roots = np.roots(coefficients)
+    scale = max(1.0, float(np.max(np.abs(roots)))) if roots.size else 1.0
+    return int(np.sum(roots.real > tol * scale)), int(np.sum(np.abs(roots.real) <= tol * scale))
+
+
+def test_docstring_examples_hold():
+    for module in (routh, nyquist):
+        failures, _ = doctest.testmod(module, optionflags=doctest.NORMALIZE_WHITESPACE)
+        assert failures == 0
+
+
+def test_the_array_of_a_third_order_polynomial_by_hand():
+    table = analysis.routh_table([2.0, 4.0, 6.0, 8.0])      # 2 s^3 + 4 s^2 + 6 s + 8
+    expected = [[2.0, 6.0], [4.0, 8.0], [(4 * 6 - 2 * 8) / 4, 0.0], [8.0, 0.0]]
+    assert table.shape == (4, 2)
+    np.testing.assert_allclose(table, expected)
+
+
+def test_random_polynomials_count_like_numpy_roots():
+    rng = np.random.default_rng(8)
+    for _ in range(400):
+        degree = int(rng.integers(1, 8))
+        roots = []
+        while len(roots) < degree:
+            if len(roots) + 2 <= degree and rng.random() < 0.5:
+                pair = complex(rng.uniform(-3, 3), rng.uniform(0.1, 4.0))
+                roots += [pair, pair.conjugate()]
+            else:
+                roots.append(rng.uniform(-3, 3))
+        roots = np.array(roots)
+        roots = roots[np.abs(roots.real) > 0.05] if np.any(np.abs(roots.real) <= 0.05) else roots
+        if roots.size == 0:
+            continue
+        coefficients = rng.uniform(0.2, 5.0) * np.real(np.poly(roots))
+        count = analysis.routh_count(coefficients)
+        assert (count.right_half_plane, count.imaginary_axis) == roots_right_and_on_axis(coefficients), coefficients
+        assert count.stable == bool(np.all(roots.real < 0))
+
+
+def test_random_coefficients_count_like_numpy_roots():
+    rng = np.random.default_rng(17)
+    for _ in range(400):
+        coefficients = rng.normal(size=int(rng.integers(2, 9)))
+        roots = np.roots(coefficients)
+        if np.min(np.abs(roots.real)) < 1e-3:
+            continue
+        assert analysis.routh_count(coefficients).right_half_plane == roots_right_and_on_axis(coefficients)[0]
+
+
+@pytest.mark.parametrize("coefficients, right, axis, case", [
+    ([1, 1, 2, 2, 3], 2, 0, "first element is 0"),                 # s^4 + s^3 + 2 s^2 + 2 s + 3
+    ([1, 2, 2, 4, 11, 10], 2, 0, "first element is 0"),
+    ([1, 0, 3, 5], 2, 0, "first element is 0"),                    # a zero already in the second row
+    ([1, 1, 1, 1], 0, 2, "all zeros"),                             # (s + 1)(s^2 + 1)
+    ([1, 2, 8, 12, 20, 16, 16], 0, 4, "all zeros"),                # roots at ±j√2, ±2j and -1 ± j
+    ([1, 0, 2, 0, 1], 0, 4, "all zeros"),                          # (s^2 + 1)^2
+    ([1, 0, -1], 1, 0, "all zeros"),                               # s^2 - 1: symmetric real roots
+    ([1, 1, 0], 0, 1, "all zeros"),                                # s (s + 1): a root at 0
+    (np.poly([1.0, -1.0, 2j, -2j, -3.0]).real, 1, 2, "all zeros"),
+])
+def test_special_cases(coefficients, right, axis, case):
+    count = analysis.routh_count(coefficients)
+    assert (count.right_half_plane, count.imaginary_axis) == (right, axis) == roots_right_and_on_axis(coefficients)
+    assert any(case in text for text in count.cases)
+    if "all zeros" in case:
+        aux_roots = np.roots(count.auxiliary)
+        assert all(np.min(np.abs(np.roots(coefficients) - r)) < 1e-5 for r in aux_roots)
+
+
+def test_a_zero_row_is_replaced_by_the_derivative_of_the_auxiliary_polynomial():
+    table = analysis.routh_table([1.0, 1.0, 1.0, 1.0])                # aux s^2 + 1 -> 2 s
+    np.testing.assert_allclose(table, [[1.0, 1.0], [1.0, 1.0], [2.0, 0.0], [1.0, 0.0]])
+
+
+def test_symbolic_array_of_example_17():
+    K = sympy.Symbol("K")
+    table = analysis.routh_table([1, 5, K - 6, K])
+    assert isinstance(table, sympy.Matrix) and table.shape == (4, 2)
+    column = list(table[:, 0])
+    assert sympy.simplify(column[2] - (5 * (K - 6) - K) / 5) == 0
+    stable = sympy.reduce_inequalities([c > 0 for c in column], K)
+    assert stable == (sympy.Rational(15, 2) < K) & (K < sympy.oo)
+    for k in (3.0, 7.0, 8.0, 20.0):                                      # the same numbers as numerically
+        numeric = analysis.routh_table([1.0, 5.0, k - 6.0, k])
+        np.testing.assert_allclose(np.array(table.subs(K, k), dtype=float), numeric)
+
+
+def test_symbolic_special_cases_use_epsilon_and_the_auxiliary_polynomial():
+    eps = sympy.Symbol("epsilon", positive=True)
+    table = analysis.routh_table([sympy.Integer(1), 1, 2, 2, 3])
+    assert table[2, 0] == eps
+    assert sympy.limit(table[3, 0], eps, 0, "+") == -sympy.oo           # two sign changes: two roots right
+    table = analysis.routh_table([sympy.Integer(1), 1, 1, 1])
+    assert list(table[:, 0]) == [1, 1, 2, 1]
+
+
+def test_bad_input_is_refused_with_a_sentence():
+    for bad in ([0.0, 1.0, 2.0], [], "1 2 3", [1.0, np.inf]):
+        with pytest.raises(ValueError):
+            analysis.routh_table(bad)
+    with pytest.raises(ValueError, match="needs numbers"):
+        analysis.routh_count([1, sympy.Symbol("K")])
+
+
+def test_degree_zero_and_one():
+    assert analysis.routh_table([3.0]).tolist() == [[3.0]]
+    assert analysis.routh_count([1.0, -2.0]).right_half_plane == 1
+    assert analysis.routh_count([2.0, 1.0]).verdict == "stable"
+    assert analysis.routh_count([1.0, 0.0]).verdict == "marginally stable"
+
+
+# -- the Nyquist count --------------------------------------------------------------------------
+
+def random_loop(rng):
+    order = int(rng.integers(1, 6))
+    poles = rng.uniform(-4, 1.5, size=order) + 1j * 0
+    if order >= 2 and rng.random() < 0.6:
+        pair = complex(rng.uniform(-3, 1.0), rng.uniform(0.2, 3))
+        poles[:2] = [pair, pair.conjugate()]
+    if rng.random() < 0.3:
+        poles[-1] = 0.0                                                  # an integrator: indented
+    zeros = rng.uniform(-5, 3, size=int(rng.integers(0, order)))
+    gain = float(rng.uniform(0.1, 20.0)) * (1 if rng.random() < 0.8 else -1)
+    return control.tf(gain * np.real(np.poly(zeros)), np.real(np.poly(poles)))
+
+
+def test_nyquist_count_agrees_with_the_closed_loop_poles():
+    rng = np.random.default_rng(20)
+    checked = 0
+    while checked < 150:
+        loop = random_loop(rng)
+        closed = np.roots(np.polyadd(loop.den[0][0], loop.num[0][0]))
+        if np.min(np.abs(closed.real)) < 1e-3:
+            continue
+        count = analysis.nyquist_count(loop)
+        assert count.closed_loop_unstable == int(np.sum(closed.real > 0)), loop
+        assert count.open_loop_unstable == int(np.sum(np.roots(loop.den[0][0]).real > 1e-9))
+        checked += 1
+
+
+def test_nyquist_count_of_the_lectures_loops():
+    L19 = control.tf(0.38 * np.array([1.0, 0.1, 0.55]), np.polymul([1.0, 1.0, 0.0], [1.0, 0.06, 0.5]))
+    count = analysis.nyquist_count(L19)
+    assert (count.encirclements, count.open_loop_unstable, count.stable) == (0, 0, True)
+    assert np.allclose(count.indented, [0.0])
+    unstable_plant = analysis.nyquist_count(control.tf([100.0], [1.0, -1.0]))      # 100/(s - 1): stable loop
+    assert (unstable_plant.encirclements, unstable_plant.open_loop_unstable, unstable_plant.stable) == (-1, 1, True)
+    P2 = control.tf([100.0], np.polymul([1.0, 1.0], np.polymul([0.025, 1.0], [0.025, 1.0])))
+    assert analysis.nyquist_count(P2).closed_loop_unstable == 2
+    oscillator = control.tf([1.0], [1.0, 0.0, 1.0, 0.0])                            # poles at 0 and ±j
+    assert analysis.nyquist_count(oscillator, gain=0.5).closed_loop_unstable == \
+        int(np.sum(np.roots([1.0, 0.0, 1.0, 0.5]).real > 0))
+
+
+def test_nyquist_count_takes_matrices_and_refuses_a_curve_through_minus_one():
+    plant = control.ss(control.tf([1.0], [1.0, 3.0, 3.0, 1.0]))
+    assert analysis.nyquist_count((plant.A, plant.B, plant.C, plant.D), gain=12.0).closed_loop_unstable == 2
+    with pytest.raises(ValueError, match="passes through -1"):
+        analysis.nyquist_count(plant, gain=8.0)                                   # 1 + 8/(s+1)^3 = 0 at s = j√3
