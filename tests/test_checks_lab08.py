@@ -1,0 +1,171 @@
+"""Lab 08's checks: every correct route passes, the usual mistakes fail with a hint that names them."""
+
+import control
+import numpy as np
+import pytest
+import sympy
+
+from course_lib import analysis, models
+from course_lib.checks import CheckFailed, lab08
+
+TASK = lab08.TASK
+R, L, PSI, B, J = TASK.R, TASK.L, TASK.psi, TASK.B, TASK.J
+
+
+def by_hand(Kp):
+    """L(s) = Kp psi / (s ((L s + R)(J s + B) + psi^2)), typed from the equations."""
+    return control.tf([Kp * PSI], np.polymul([1.0, 0.0], np.polyadd(np.polymul([L, R], [J, B]), [PSI**2])))
+
+
+def from_the_model(Kp):
+    motor = models.dc_motor(R=R, L=L, psi=PSI, B=B, J=J, output="position")
+    return control.series(control.tf([Kp], [1.0]), analysis.channel(motor, "u", "phi"))
+
+
+def symbolic_route():
+    """The route of the lab: sympy's L(s) as a function of Kp, turned into a transfer function."""
+    s, Kp = sympy.symbols("s K_p")
+    values = dict(zip(sympy.symbols("R L psi B J"), (R, L, PSI, B, J)))
+    R_, L_, psi_, B_, J_ = sympy.symbols("R L psi B J")
+    loop = Kp * psi_ / (s * ((L_ * s + R_) * (J_ * s + B_) + psi_**2))
+    num, den = sympy.fraction(sympy.together(loop.subs(values)))
+
+    def loop_transfer(gain):
+        coefficients = lambda p: [float(c) for c in sympy.Poly(p.subs(Kp, gain), s).all_coeffs()]
+        return control.tf(coefficients(num), coefficients(den))
+    return loop_transfer
+
+
+@pytest.mark.parametrize("answer", [by_hand, from_the_model, symbolic_route(), TASK.loop,
+                                    lambda Kp: control.ss(by_hand(Kp))])
+def test_task1_accepts_any_route_as_a_function(answer, capsys):
+    lab08.task1(answer)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+def test_task1_accepts_the_loop_at_one_gain(capsys):
+    lab08.task1(by_hand(25.0))
+    assert "Kp = 25" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("answer, words", [
+    (lambda Kp: Kp * TASK.motor("speed"), "speed"),
+    (lambda Kp: control.feedback(by_hand(Kp), 1), "closed loop"),
+    (lambda Kp: by_hand(1.0), "not times Kp"),
+    (lambda Kp: control.tf([Kp * PSI], np.polymul([1.0, 0.0], np.polymul([L, R], [J, B]))), "back-EMF"),
+    (lambda Kp: models.dc_motor(output="position"), "2 inputs"),
+    (lambda Kp: 1 / 0, "ZeroDivisionError"),
+    (lambda Kp: [1.0, 2.0], "python-control system"),
+])
+def test_task1_names_the_usual_mistakes(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        lab08.task1(answer)
+
+
+def test_task1_with_one_system_rejects_the_usual_mistakes():
+    with pytest.raises(CheckFailed, match="speed"):
+        lab08.task1(3.0 * TASK.motor("speed"))
+    with pytest.raises(CheckFailed, match="closed loop"):
+        lab08.task1(control.feedback(by_hand(10.0), 1))
+    with pytest.raises(CheckFailed, match="not the loop transfer"):
+        lab08.task1(-by_hand(10.0))                                   # positive feedback, or a sign lost
+
+
+def bisection():
+    """The numeric route: the largest stable gain by bisection on the closed-loop poles."""
+    low, high = 1.0, 1e4
+    for _ in range(80):
+        middle = 0.5 * (low + high)
+        stable = np.all(np.roots(TASK.characteristic(middle)).real < 0)
+        low, high = (middle, high) if stable else (low, middle)
+    return low
+
+
+def from_the_locus():
+    locus = analysis.root_locus(TASK.motor(), gains=np.linspace(0.0, 400.0, 4001))
+    unstable = np.any(locus.branches.real > 0, axis=1)
+    return float(locus.gains[np.argmax(unstable)])
+
+
+@pytest.mark.parametrize("upper", [
+    212.585, 212.58, 212.6, bisection(), from_the_locus(), analysis.loop_margins(control.tf(TASK.loop(1.0))).gain_margin,
+    float((5.002e-5 * 1.7e-3) / (1e-8 * 0.04)),
+])
+def test_task2_accepts_any_route(upper, capsys):
+    lab08.task2(0, upper)
+    lab08.task2(0.0, np.float64(upper))
+    assert capsys.readouterr().out.count("✅") == 2
+
+
+def test_task2_symbolic_route(capsys):
+    Kp = sympy.Symbol("K_p", positive=True)
+    a3, a2, a1, _ = (sympy.Rational(repr(c)) for c in TASK.characteristic(1.0))
+    column = analysis.routh_table([a3, a2, a1, Kp * sympy.Rational(repr(PSI))])[:, 0]
+    stable = sympy.reduce_inequalities([c > 0 for c in column], Kp)
+    lab08.task2(0, float(sympy.solve(column[2], Kp)[0]))
+    assert capsys.readouterr().out.startswith("✅")
+    assert "K_p <" in str(stable)
+
+
+@pytest.mark.parametrize("answer, words", [
+    ((-212.585, 0.0), "wrong sign"),
+    ((0.0, -212.585), "wrong sign"),
+    ((212.585, np.inf), "turned round"),
+    ((0.0, np.inf), "upper bound"),
+    ((0.0, 46.55), "dB"),
+    ((0.0, 212.585 * PSI), "divide by ψ"),
+    ((0.0, 5.002e-5 * R * B / (1e-8 * PSI)), "back-EMF"),
+    ((0.0, 250.0), "not where the s\\^1 row"),
+    ((0.0, 200.0), "not where the s\\^1 row"),
+    ((5.0, 212.585), "lower end"),
+    (("0", "a lot"), "single number"),
+])
+def test_task2_names_the_usual_mistakes(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        lab08.task2(*answer)
+
+
+def crossing_from_the_locus():
+    """The root-locus route: interpolate the gain where a branch's real part passes 0."""
+    locus = analysis.root_locus(TASK.motor(), gains=np.linspace(100.0, 300.0, 201))
+    branch = np.argmax(np.max(locus.branches.imag, axis=0))
+    real = locus.branches[:, branch].real
+    k = int(np.argmax(real > 0))
+    gain = np.interp(0.0, real[k - 1:k + 1], locus.gains[k - 1:k + 1])
+    return gain, float(np.abs(locus.branches[k, branch].imag))
+
+
+@pytest.mark.parametrize("answer", [
+    (212.585, 412.31), crossing_from_the_locus(), (210.0, 410.0),
+    (lambda m: (m.gain_margin, m.phase_crossover))(analysis.loop_margins(control.tf(TASK.loop(1.0)))),
+    (212.585, np.sqrt(1.7e-3 / 1e-8)),
+])
+def test_task3_accepts_any_route(answer, capsys):
+    lab08.task3(*answer)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+@pytest.mark.parametrize("answer, words", [
+    ((46.55, 412.3), "dB"),
+    ((212.585, 412.3 / (2 * np.pi)), "Hz"),
+    ((212.585, 1.7e5), "ω²"),
+    ((212.585, analysis.loop_margins(control.tf(TASK.loop(1.0))).gain_crossover), "gain crossover"),
+    ((212.585, -412.3), "positive frequency"),
+    ((100.0, 412.3), "not on the imaginary axis"),
+    ((-212.585, 412.3), "positive gain"),
+    ((212.585, 300.0), "not where the branches cross"),
+    (("x", 412.3), "single number"),
+])
+def test_task3_names_the_usual_mistakes(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        lab08.task3(*answer)
+
+
+def test_references_come_from_the_model():
+    _, upper = TASK.routh_range()
+    a3, a2, a1, _ = TASK.characteristic(1.0)
+    assert upper == pytest.approx(a2 * a1 / (a3 * PSI), rel=1e-12)
+    assert f"{upper:.6g}" == "212.585"
+    poles = np.roots(TASK.characteristic(upper))
+    assert np.min(np.abs(poles.real)) < 1e-6 * np.max(np.abs(poles))
+    assert TASK.crossing()[1] == pytest.approx(np.max(np.abs(poles.imag)), rel=1e-6)
