@@ -639,7 +639,7 @@ def locus_frame(k, loop):
 
 locus_explorer = widgets.Explorer(
     locus_frame,
-    {"k": widgets.Param(0.1, 3000.0, 5.0, scale="log", steps=300, label="gain k"),
+    {"k": widgets.Param(0.1, 1000.0, 5.0, scale="log", steps=300, label="gain k"),
      "loop": widgets.Choice(list(locus_cases), "Example 17", label="loop")},
     [[widgets.TimePanel([widgets.Curve("r", "reference", "--", color="0.45"), widgets.Curve("y", "output y")],
                         "closed-loop step", legend="inside")],
@@ -661,6 +661,7 @@ locus_explorer
 
 # %% tags=["nbval-ignore-output"]
 omega_explorer = np.logspace(-2, 2, 2400)
+jw_explorer = 1j * omega_explorer
 numerator19 = 0.38 * np.array([1.0, 0.1, 0.55])
 
 
@@ -669,12 +670,11 @@ def nyquist_frame(K, d):
         raise ValueError(f"d must be a damping coefficient >= 0, got {d!r}.")
     denominator = np.polymul([1.0, 1.0, 0.0], [1.0, d, 0.5])
     loop = control.tf(K * numerator19, denominator)
-    ss = control.ss(loop)
-    response = analysis.frequency_response(ss.A, ss.B, ss.C, ss.D, omega_explorer)
+    response = np.polyval(K * numerator19, jw_explorer) / np.polyval(denominator, jw_explorer)
     margins = analysis.loop_margins(loop)
-    count = analysis.nyquist_count((ss.A, ss.B, ss.C, ss.D))
+    count = analysis.nyquist_count(loop)
     s_margin = analysis.stability_margin(response)
-    poles = np.linalg.eigvals(ss.A - ss.B @ ss.C)
+    poles = np.roots(np.polyadd(denominator, K * numerator19))
     stability = analysis.stability(poles)
     sensitivity = np.abs(1.0 / (1.0 + response))
     return widgets.Frame(

@@ -148,6 +148,7 @@ def test_nyquist_count_agrees_with_the_closed_loop_poles():
             continue
         count = analysis.nyquist_count(loop)
         assert count.closed_loop_unstable == int(np.sum(closed.real > 0)), loop
+        assert analysis.nyquist_count(control.ss(loop)).closed_loop_unstable == count.closed_loop_unstable
         assert count.open_loop_unstable == int(np.sum(np.roots(loop.den[0][0]).real > 1e-9))
         checked += 1
 

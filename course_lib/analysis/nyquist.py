@@ -119,7 +119,9 @@ def nyquist_count(loop, gain: float = 1.0) -> NyquistCount:
     Parameters
     ----------
     loop : control.LTI or tuple of array_like
-        The loop transfer ``L(s)`` (SISO), or its matrices ``(A, B, C, D)``.
+        The loop transfer ``L(s)`` (SISO), or its matrices ``(A, B, C, D)``. A
+        transfer function is evaluated from its polynomials (cheaper, for an
+        explorer), a state-space model from its matrices.
     gain : float, optional
         A gain in front of it.
 
@@ -138,16 +140,29 @@ def nyquist_count(loop, gain: float = 1.0) -> NyquistCount:
     >>> nyquist_count(control.tf([6.0], [1.0, 3.0, 3.0, 1.0]), gain=2.0).closed_loop_unstable
     2
     """
-    if isinstance(loop, tuple):
-        A, B, C, D = (np.atleast_2d(np.asarray(X, dtype=float)) for X in loop)
-        D = float(D.reshape(()))
-    else:
-        A, B, C, D = _siso_matrices(loop if isinstance(loop, control.LTI) else control.ss(loop))
     gain = float(gain)
-    poles = np.linalg.eigvals(A) if A.size else np.zeros(0, dtype=complex)
-    zeros = control.ss(A, B, C, [[D]]).zeros() if A.size else np.zeros(0)
+    if isinstance(loop, control.TransferFunction):
+        if loop.ninputs != 1 or loop.noutputs != 1:
+            raise ValueError("The loop transfer must have one input and one output.")
+        num, den = np.asarray(loop.num[0][0], dtype=float), np.asarray(loop.den[0][0], dtype=float)
+        poles, zeros = np.roots(den), np.roots(num)
+        response = lambda points: np.polyval(num, points) / np.polyval(den, points)
+        closed = np.roots(np.polyadd(den, gain * num))
+    else:
+        if isinstance(loop, tuple):
+            A, B, C, D = (np.atleast_2d(np.asarray(X, dtype=float)) for X in loop)
+            D = float(D.reshape(()))
+        else:
+            A, B, C, D = _siso_matrices(loop)
+        poles = np.linalg.eigvals(A) if A.size else np.zeros(0, dtype=complex)
+        zeros = control.ss(A, B, C, [[D]]).zeros() if A.size else np.zeros(0)
+        response = lambda points: _response_at(A, B, C, D, points)
+        closed = np.linalg.eigvals(A - (gain / (1.0 + gain * D)) * B @ C) \
+            if A.size and abs(1.0 + gain * D) > 1e-12 else np.zeros(0, dtype=complex)
+    if closed.size and np.any(np.abs(closed.real) <= 1e-9 * max(1.0, float(np.max(np.abs(closed))))):
+        raise ValueError("The Nyquist curve passes through -1: the closed loop has a pole on the imaginary axis.")
     s = nyquist_contour(poles, zeros)
-    f = 1.0 + gain * _response_at(A, B, C, D, s)
+    f = 1.0 + gain * response(s)
     for _ in range(6):                      # refine where the phase turns fast
         jumps = np.abs(np.angle(f[1:] / f[:-1]))
         fast = np.flatnonzero(jumps > np.pi / 4)
@@ -155,12 +170,7 @@ def nyquist_count(loop, gain: float = 1.0) -> NyquistCount:
             break
         middle = 0.5 * (s[fast] + s[fast + 1])
         s = np.insert(s, fast + 1, middle)
-        f = np.insert(f, fast + 1, 1.0 + gain * _response_at(A, B, C, D, middle))
-    if A.size and abs(1.0 + gain * D) > 1e-12:
-        closed = np.linalg.eigvals(A - (gain / (1.0 + gain * D)) * B @ C)
-        if np.any(np.abs(closed.real) <= 1e-9 * max(1.0, float(np.max(np.abs(closed))))):
-            raise ValueError("The Nyquist curve passes through -1: the closed loop has a pole on the "
-                             "imaginary axis.")
+        f = np.insert(f, fast + 1, 1.0 + gain * response(middle))
     turns = float(np.sum(np.angle(f[1:] / f[:-1]))) / (2.0 * np.pi)
     clockwise = -int(round(turns))           # the contour goes clockwise: a clockwise encirclement is -1 turn
     scale_p = max(1.0, float(np.max(np.abs(poles)))) if poles.size else 1.0
