@@ -643,13 +643,16 @@ locus_explorer = widgets.Explorer(
      "loop": widgets.Choice(list(locus_cases), "Example 17", label="loop")},
     [[widgets.TimePanel([widgets.Curve("r", "reference", "--", color="0.45"), widgets.Curve("y", "output y")],
                         "closed-loop step", legend="inside")],
-     [widgets.RootLocusPanel(title="root locus of 1 + k L(s) = 0")]],
-    title="Root locus, step response and Routh's verdict", figsize=(8.6, 3.8), readout_columns=2)
+     [locus_panel := widgets.RootLocusPanel(title="root locus of 1 + k L(s) = 0")]],
+    title="Root locus, step response and Routh's verdict", figsize=(8.6, 3.8), readout_columns=2,
+    pointer=[widgets.PickGain(locus_panel, "k")])
 locus_explorer
 
 # %% [markdown]
 # Try: Example 17 from $k = 5$ to 10 (the pair crosses at $k = 7.5$, $s = \pm j 1.22$); the motor near
-# $k = 212.6$; the lags near $k = 84$ — and compare with the readout of Routh's range.
+# $k = 212.6$; the lags near $k = 84$ — and compare with the readout of Routh's range. **Pick the gain on the
+# locus itself**: press on a branch (or drag along it) and the gain whose closed-loop pole is nearest the
+# pointer is set — press where a branch crosses the imaginary axis and read the critical gain off the slider.
 
 # %% [markdown]
 # ## 10 Explore: Nyquist, margins and the stability margin
