@@ -1,0 +1,225 @@
+"""Checks of lab 10, hands-on session 10: a Luenberger observer of the DC motor's current.
+
+The task (slides, lecture x): the DC motor without load ``M_L`` with R = 1, L = 0.0002,
+Psi = 0.04, B = 0.0001, J = 0.00005, speed measured. (1) A Luenberger observer that
+estimates the current, its poles in ``[-lambda_I, -0.5 lambda_I]`` where ``-lambda_I``
+is the plant's eigenvalue of the current; (2) the plant and the observer simulated
+together for several initial values and with a load-torque disturbance.
+
+Task 1 accepts every gain whose observer poles lie in the range (any design route);
+task 2 calls the student's simulation with gains, initial values and loads of its own
+and compares the true and estimated states with the course's closed loop.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from .. import analysis, design, loops, models, sim
+from . import Check, CheckFailed, as_function, as_number, compare_signals
+
+__all__ = ["ObserverTask", "TASK", "task1", "task2"]
+
+
+@dataclass(frozen=True)
+class ObserverTask:
+    """Values of hands-on session 10 (SI units: ohm, H, V s/rad, N m s/rad, kg m^2; V, N m, s)."""
+
+    R: float = 1.0
+    L: float = 0.0002
+    psi: float = 0.04
+    B: float = 0.0001
+    J: float = 0.00005
+    u: float = 1.0            # the voltage step of task 2, in V
+    load: float = 2e-3        # the load torque of task 2, in N m
+    t_final: float = 0.1      # s
+    samples: int = 2001
+
+    def motor(self) -> control.StateSpace:
+        """The motor: states ``(i, omega)``, inputs ``(u, M_L)``, output ``omega``."""
+        return models.dc_motor(R=self.R, L=self.L, psi=self.psi, B=self.B, J=self.J)
+
+    def eigenvalues(self) -> tuple[float, float]:
+        """``(-lambda_I, -lambda_omega)``: the eigenvalue of the current (the fast, electrical one) and of the speed.
+
+        The current's eigenvalue is the one whose eigenvector points mostly along ``i``.
+        """
+        values, vectors = np.linalg.eig(self.motor().A)
+        current = int(np.argmax(np.abs(vectors[0]) / np.linalg.norm(vectors, axis=0)))
+        return float(values[current].real), float(values[1 - current].real)
+
+    def pole_range(self) -> tuple[float, float]:
+        """``(-lambda_I, -0.5 lambda_I)``, the allowed observer poles in 1/s."""
+        fast = self.eigenvalues()[0]
+        return fast, 0.5 * fast
+
+    def time_grid(self) -> np.ndarray:
+        """The time grid of task 2, in s."""
+        return np.linspace(0.0, self.t_final, self.samples)
+
+
+#: The hands-on values every check of lab 10 uses.
+TASK = ObserverTask()
+
+
+def _gain(L) -> np.ndarray:
+    if isinstance(L, (str, bytes)) or L is None:
+        raise CheckFailed(f"L should be a 2 x 1 array of observer gains (one per state i, ω), got {type(L).__name__}.")
+    try:
+        gain = np.asarray(L, dtype=float)
+    except (TypeError, ValueError):
+        raise CheckFailed("L should be a 2 x 1 array of numbers (one gain per state i, ω).") from None
+    if gain.size != 2:
+        raise CheckFailed(f"L has shape {gain.shape}, but one measured output and two states need 2 gains: "
+                          "a 2 x 1 column, so that L C is 2 x 2.")
+    if not np.all(np.isfinite(gain)):
+        raise CheckFailed("L holds a non-finite number (nan or inf).")
+    return gain.reshape(2, 1)
+
+
+def _observer_poles(A, L, C) -> np.ndarray:
+    return np.linalg.eigvals(A - L @ C)
+
+
+def _in_range(poles, low: float, high: float) -> bool:
+    scale = abs(low)
+    return bool(np.all(np.abs(poles.imag) <= 1e-3 * scale)
+                and np.all(poles.real >= low * (1 + 1e-6)) and np.all(poles.real <= high * (1 - 1e-6)))
+
+
+def task1(lambda_I, L) -> None:
+    """Task 1: the current's eigenvalue magnitude ``lambda_I`` and an observer gain with poles in range."""
+    with Check("Task 1 (Luenberger observer of the current)") as check:
+        plant = TASK.motor()
+        A, C = plant.A, plant.C
+        fast, slow = TASK.eigenvalues()
+        value = abs(as_number("lambda_I", lambda_I))
+        check.require(not np.isclose(value, abs(slow), rtol=1e-2),
+                      f"λ_I = {value:.4g} 1/s is the eigenvalue of the speed (the slow, mechanical mode): the "
+                      "current's is the other one, the mode whose eigenvector points mostly along i.")
+        check.require(np.isclose(value, abs(fast), rtol=2e-3),
+                      f"λ_I = {value:.4g} 1/s is not an eigenvalue of the motor's A: compute "
+                      "np.linalg.eigvals(A) with the task's R, L, Ψ, B, J and take the current's.")
+        gain = _gain(L)
+        poles = _observer_poles(A, gain, C)
+        low, high = TASK.pole_range()
+        if _in_range(poles, low, high):
+            check.passed(f"λ_I = {value:.4g} 1/s; the observer poles {analysis.format_poles(poles)} lie in "
+                         "[−λ_I, −0.5 λ_I]")
+            return
+        shown = analysis.format_poles(poles)
+        check.require(not _in_range(_observer_poles(A, gain[::-1], C), low, high),
+                      f"with this L the observer poles are {shown}; with its two entries exchanged they would be in "
+                      "the range: the states are ordered (i, ω), so L = (l_i, l_ω)ᵀ.")
+        check.require(not _in_range(np.linalg.eigvals(A + gain @ C), low, high),
+                      f"the observer poles are {shown}: L seems designed for A + L C. The error dynamics are "
+                      "e' = (A − L C) e (mind the sign).")
+        check.require(not _in_range(_observer_poles(A, gain, np.array([[1.0, 0.0]])), low, high),
+                      f"the observer poles are {shown}: L seems designed for a measured current, C = (1 0). The "
+                      "speed is what is measured.")
+        check.require(not _in_range(poles, slow, 0.5 * slow),
+                      f"the observer poles {shown} lie near the speed's eigenvalue: the range is set by the "
+                      "current's eigenvalue, the fast electrical one.")
+        check.require(np.all(np.abs(poles.imag) <= 1e-3 * abs(low)),
+                      f"the observer poles {shown} are complex: the range [−λ_I, −0.5 λ_I] is on the real axis.")
+        side = "slower than −0.5 λ_I (right of the range)" if np.max(poles.real) > high else \
+            "faster than −λ_I (left of the range)"
+        raise CheckFailed(f"the observer poles (eigenvalues of A − L C) are {shown}: at least one is {side}. "
+                          "Place both in [−λ_I, −0.5 λ_I].")
+
+
+def _reference(gain, x0, x_hat0, load, *, knows_load=False, without_input=False) -> np.ndarray:
+    """True and estimated states ``(i, omega, i_hat, omega_hat)`` of the plant with its observer."""
+    plant = TASK.motor()
+    t = TASK.time_grid()
+    if knows_load or without_input:
+        A, B, C = plant.A, plant.B, plant.C
+        Bo = np.zeros((2, 2)) if without_input else B.copy()
+        if not knows_load:
+            Bo[:, 1] = 0.0
+        Aa = np.block([[A, np.zeros((2, 2))], [gain @ C, A - gain @ C]])
+        Ba = np.vstack([B, Bo])
+        return sim.simulate(Aa, Ba, np.eye(4), np.zeros((4, 2)), t,
+                            np.vstack([np.full(t.size, TASK.u), np.full(t.size, load)]), x0=np.r_[x0, x_hat0])
+    loop = loops.observer_loop(plant, [0.0, 0.0], gain, TASK.u, control_input="u", disturbance_input="M_L")
+    response = loop.simulate(t, x0=np.r_[x0, x_hat0], r=1.0, d=load)
+    return np.vstack([response[name] for name in ("i", "omega", "i_hat", "omega_hat")])
+
+
+def _as_states(name: str, value, samples: int) -> np.ndarray:
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise CheckFailed(f"{name} should be an array of numbers, 2 x {samples} (the states i and ω over t).") from None
+    if array.shape == (samples, 2):
+        array = array.T
+    if array.shape != (2, samples):
+        raise CheckFailed(f"{name} has shape {array.shape}; it should be 2 x {samples}: the states i and ω at each "
+                          "point of lab10.TASK.time_grid().")
+    return array
+
+
+CASES = (  # (x0, x_hat0, load): wrong initial estimates, then a load torque with a right start
+    ((0.0, 0.0), (0.5, 10.0), 0.0),
+    ((0.2, 5.0), (0.0, 0.0), 0.0),
+    ((0.0, 0.0), (0.0, 0.0), TASK.load),
+)
+
+
+def task2(observer_run) -> None:
+    """Task 2: ``observer_run(L, x0, x_hat0, M_L)`` returns the true and estimated states ``(x, x_hat)``."""
+    with Check("Task 2 (plant and observer simulated together)") as check:
+        run = as_function("observer_run", observer_run, "observer_run(L, x0, x_hat0, M_L)")
+        t = TASK.time_grid()
+        plant = TASK.motor()
+        low, high = TASK.pole_range()
+        gains = [design.observer_gain(plant.A, plant.C, [0.8 * low, 0.6 * low]),
+                 design.observer_gain(plant.A, plant.C, [low, high])]
+        for gain in gains:
+            for x0, x_hat0, load in CASES:
+                try:
+                    result = run(gain.copy(), np.array(x0), np.array(x_hat0), load)
+                except Exception as error:  # the student's code: report, never a traceback
+                    raise CheckFailed(f"observer_run(L, x0={list(x0)}, x_hat0={list(x_hat0)}, M_L={load:g}) raised "
+                                      f"{type(error).__name__}: {error}") from None
+                if not isinstance(result, (tuple, list)) or len(result) != 2:
+                    raise CheckFailed("observer_run should return two arrays, (x, x_hat): the true states and the "
+                                      "estimates.")
+                x, x_hat = (_as_states(name, value, t.size) for name, value in zip(("x", "x_hat"), result))
+                _compare(check, gain, x0, x_hat0, load, np.vstack([x, x_hat]), t)
+        check.passed("true and estimated states agree with the plant and its observer, for every start and with "
+                     "the load torque")
+
+
+def _close(given, expected) -> bool:
+    scales = np.maximum(np.max(np.abs(expected), axis=1, keepdims=True), 1e-6)
+    return bool(np.all(np.isfinite(given)) and np.all(np.abs(given - expected) <= 0.01 * scales + 1e-6))
+
+
+def _compare(check: Check, gain, x0, x_hat0, load, given, t) -> None:
+    expected = _reference(gain, x0, x_hat0, load)
+    if _close(given, expected):
+        return
+    case = f"for x0 = {list(x0)}, x_hat0 = {list(x_hat0)}, M_L = {load:g} N m"
+    check.require(_close(given[:2], expected[:2]) or not _close(given[[1, 0]], expected[:2]),
+                  f"the true states {case} come out in the order (ω, i): return them as (i, ω).")
+    truth = compare_signals(t, given[1], expected[1], 0.01 * np.max(np.abs(expected[1])) + 1e-6)
+    check.require(_close(given[:2], expected[:2]),
+                  f"the true states {case} are not the motor's: ω at t = {truth.time:.3g} s is {truth.given:.4g} "
+                  f"rad/s, the motor gives {truth.expected:.4g}. Drive the plant with u = {TASK.u:g} V and the load "
+                  "torque M_L (it enters with −1/J), from x0.")
+    check.require(not (load and _close(given, _reference(gain, x0, x_hat0, load, knows_load=True))),
+                  f"{case} the estimate follows the loaded motor exactly: the observer cannot know M_L (it is not "
+                  "measured), so its model has only the input u.")
+    check.require(not _close(given, _reference(gain, x0, x_hat0, load, without_input=True)),
+                  f"the estimates {case} miss the input: the observer is a model plus a correction, "
+                  "x̂' = A x̂ + B u + L (y − C x̂), and needs B u.")
+    check.require(np.all(np.isfinite(given[2:])) and np.max(np.abs(given[2:])) < 1e3 * np.max(np.abs(expected[2:])),
+                  f"the estimates {case} run away: check the sign of the correction, + L (y − C x̂).")
+    error = compare_signals(t, given[2], expected[2], 0.01 * np.max(np.abs(expected[2])) + 1e-6)
+    raise CheckFailed(f"the estimates {case} differ from the observer's: î at t = {error.time:.3g} s is "
+                      f"{error.given:.4g} A, the observer gives {error.expected:.4g} A. Start the observer at "
+                      "x_hat0, feed it u and the measured ω, and use the L passed in.")

@@ -1,0 +1,642 @@
+# ---
+# jupyter:
+#   jupytext:
+#     cell_metadata_filter: tags,grade,exercise,-all
+#     notebook_metadata_filter: kernelspec,jupytext,-jupytext.text_representation.jupytext_version
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Lab 10 — Observers and estimators in feedback control systems
+#
+# *Feedback control systems for mechatronics and robotics*, lecture x and hands-on session 10.
+#
+# **After this lab you can**
+#
+# - say why a controller that needs the whole state needs an observer, and derive the Luenberger
+#   observer from the asymptotic observation principle: a model of the plant plus a correction by the
+#   output error;
+# - show that the estimation error obeys $\dot{\mathbf e} = (A - LC)\,\mathbf e$ and design $L$ by pole
+#   placement on the dual pair $(A^T, C^T)$;
+# - close a state-feedback loop on the estimate and verify the separation principle: the loop's
+#   eigenvalues are those of $A - BK$ and of $A - LC$;
+# - write the Kalman filter's predictor–corrector loop, see its gain converge to the steady-state gain of
+#   the Riccati equation, and compare it with a Luenberger observer on the same noisy data;
+# - design and simulate an observer of the DC motor's current from its measured speed (hands-on 10).
+#
+# Run the cells from top to bottom (**Run → Run All Cells**). Cells with sliders update as you drag.
+
+# %%
+import control
+import matplotlib.pyplot as plt
+import numpy as np
+import scipy.linalg
+
+import course_lib
+from course_lib import analysis, design, loops, plots, sim, widgets
+from course_lib.checks import lab10
+
+course_lib.require("0.1")
+plots.use_course_style()
+# %matplotlib inline
+
+
+def shown(matrix, digits: int = 3) -> list:
+    """A matrix rounded to significant digits for printing, with -0.0 printed as 0.0."""
+    values = np.asarray(matrix, dtype=float)
+    return [float(f"{v:.{digits}g}") + 0.0 for v in values.ravel()] if values.ndim < 2 else \
+        [[float(f"{v:.{digits}g}") + 0.0 for v in row] for row in values]
+
+
+motor = lab10.TASK.motor()                          # states (i, omega), inputs (u, M_L), output omega
+A, B, C = motor.A, motor.B[:, :1], motor.C          # the voltage u is the control input
+B_load = motor.B[:, 1:]                             # where the load torque M_L enters
+print("A =", shown(A), " B =", shown(B.ravel()), " C =", shown(C.ravel()))
+print(f"eigenvalues of A: {analysis.format_poles(np.linalg.eigvals(A))} 1/s")
+
+# %% [markdown]
+# ## 1 Why observers
+#
+# State feedback $u = -K\mathbf x + V w$ (lecture vii) needs every state at every instant. A plant usually
+# has a few sensors only: the DC motor has an encoder or a tachometer for the speed $\omega$, but its
+# current $i$ is often not measured. Luenberger's answer (1964, 1971): the state of a linear system can be
+# **reconstructed from its inputs and outputs** by another linear system, the *observer*. It supplies the
+# state to the controller, at the price of adding its own poles to the loop — and the fewer outputs are
+# measured, the more it has to reconstruct.
+#
+# ## 2 The asymptotic observation principle
+#
+# Look for an observer of the form $\dot{\hat{\mathbf x}} = F\hat{\mathbf x} + \mathbf g u + L y$, and require
+# that every estimated state answers the input as the true one does, $\hat X_i(s)/U(s) = X_i(s)/U(s)$. With
+# $\mathbf X(s) = (sI - A)^{-1}\mathbf b\, U(s)$, $y = \mathbf c^T \mathbf x$ and
+# $\hat{\mathbf X}(s) = (sI - F)^{-1}[\mathbf g + L\mathbf c^T (sI - A)^{-1}\mathbf b]\,U(s)$ this reads
+#
+# $$(sI - A)^{-1}\mathbf b = (sI - F)^{-1}[\mathbf g + L\mathbf c^T(sI - A)^{-1}\mathbf b]
+#   \;\Longleftrightarrow\; (sI - A)^{-1}\mathbf b = (sI - F - L\mathbf c^T)^{-1}\mathbf g .$$
+#
+# With $\mathbf g = \mathbf b$ it holds for every $s$ when $F + L\mathbf c^T = A$: the observer's system matrix
+# is $F = A - L\mathbf c^T$, and
+#
+# $$\dot{\hat{\mathbf x}} = (A - L\mathbf c^T)\hat{\mathbf x} + \mathbf b u + L y
+#   = \underbrace{A\hat{\mathbf x} + \mathbf b u}_{\text{model}} + \underbrace{L\,(y - \hat y)}_{\text{correction}},
+#   \qquad \hat y = \mathbf c^T\hat{\mathbf x}.$$
+#
+# The observer is a copy of the model, corrected by the output error $\tilde y = y - \hat y$. Its dynamics
+# are shaped by $L$: the roots of $a_L(s) = |sI - A + L\mathbf c^T|$ are placed where we want them. The
+# requirement checked numerically for the motor — any $L$ does it, here one with the poles $-3000$, $-4000$:
+
+# %%
+L_demo = design.observer_gain(A, C, [-3000.0, -4000.0])
+F = A - L_demo @ C
+omega_grid = np.logspace(0, 5, 60)
+plant_states = np.array([analysis.frequency_response(A, B, row, 0.0, omega_grid) for row in np.eye(2)])   # X(s)/U(s)
+# the observer driven by u and by y = c^T x: states (x, x_hat), input u, outputs x_hat
+A_pair = np.block([[A, np.zeros((2, 2))], [L_demo @ C, F]])
+observer_states = np.array([analysis.frequency_response(A_pair, np.vstack([B, B]), np.r_[np.zeros(2), row], 0.0,
+                                                        omega_grid) for row in np.eye(2)])         # X_hat(s)/U(s)
+print("L =", shown(L_demo.ravel()), " F = A − L c^T =", shown(F))
+print(f"X_hat_i/U = X_i/U from 1 to 1e5 rad/s (to 1e-9 relative): "
+      f"{np.max(np.abs(observer_states - plant_states)) < 1e-9 * np.max(np.abs(plant_states))}")
+
+# %% [markdown]
+# ## 3 The estimation error
+#
+# With $\mathbf e = \mathbf x - \hat{\mathbf x}$ and the observer $\dot{\hat{\mathbf x}} = (A - LC)\hat{\mathbf x}
+# + Bu + Ly$:
+#
+# $$\dot{\mathbf e} = A\mathbf x + Bu - A\hat{\mathbf x} - Bu - LC(\mathbf x - \hat{\mathbf x})
+#   = (A - LC)\,\mathbf e \qquad \text{for every } \mathbf e(0) = \mathbf x_0 - \hat{\mathbf x}_0 .$$
+#
+# So $\lim_{t\to\infty}\|\mathbf e(t)\| = 0$ for all initial values under one single condition: **all
+# eigenvalues of $A - LC$ have negative real parts.** The input does not enter the error at all. The motor
+# from rest with $u = 1$ V, the observer started with a wrong estimate $\hat{\mathbf x}_0 = (0.5\text{ A},
+# 10\text{ rad/s})$ ( `loops.observer_loop` with $K = 0$ is the plant with its observer beside it):
+
+# %%
+t_error = sim.time_grid(0.01, 1001)
+beside = loops.observer_loop(motor, [0.0, 0.0], L_demo, 1.0, control_input="u", disturbance_input="M_L")
+run = beside.simulate(t_error, x0=[0.0, 0.0, 0.5, 10.0], r=1.0)
+error = np.vstack([run.i - run.i_hat, run.omega - run.omega_hat])
+free = sim.simulate(A - L_demo @ C, np.zeros((2, 1)), np.eye(2), np.zeros((2, 1)), t_error, np.zeros(t_error.size),
+                    x0=[-0.5, -10.0])
+fig, axes = plt.subplots(1, 3, figsize=(11.0, 3.2))
+for ax, (true, estimate, name, unit) in zip(axes[:2], ((run.i, run.i_hat, "current i", "A"),
+                                                       (run.omega, run.omega_hat, "speed ω", "rad/s"))):
+    ax.plot(t_error * 1e3, true, label="true")
+    ax.plot(t_error * 1e3, estimate, "--", label="estimate")
+    plots.time_axes(ax, name, unit, xlabel="time t in ms")
+    ax.legend(loc="lower right")
+axes[2].plot(t_error * 1e3, error[0], label="e_i in A")
+axes[2].plot(t_error * 1e3, error[1] / 10, label="e_ω / 10 in rad/s")
+plots.time_axes(axes[2], "error e = x − x̂", "", xlabel="time t in ms")
+axes[2].legend(loc="lower right")
+plt.show()
+print(f"the error follows e' = (A − L C) e alone (to 1e-9): {np.max(np.abs(error - free)) < 1e-9}; "
+      f"|e| at 2 ms is {np.linalg.norm(error[:, 200]) / np.linalg.norm(error[:, 0]):.1e} of |e(0)|")
+
+# %% [markdown]
+# ## 4 Observer design by pole placement: duality
+#
+# $(A - LC)^T = A^T - C^T L^T$: placing the eigenvalues of $A - LC$ is the state-feedback problem
+# $\dot{\mathbf x}_T = A^T\mathbf x_T + C^T u_T$, $u_T = -L^T\mathbf x_T$ of the **dual** system. Every
+# pole-placement method of lecture vii designs observers too, and it works exactly when $(A^T, C^T)$ is
+# controllable, i.e. when $(A, C)$ is observable (lab 05). `design.observer_gain(A, C, poles)` does this
+# (Ackermann on the dual for one output, `control.place` for several) and refuses an unobservable pair.
+#
+# **In the observable canonical form** the gains can be read off. With $A_O$ holding $-a_0, \dots,
+# -a_{n-1}$ in its last column and $\mathbf c_O^T = (0 \cdots 0\; 1)$,
+#
+# $$A_O^T - \mathbf c_O L^T = \begin{pmatrix} 0 & 1 & & \\ & \ddots & \ddots & \\ & & 0 & 1 \\
+#   -a_0 - l_1 & -a_1 - l_2 & \cdots & -a_{n-1} - l_n \end{pmatrix},$$
+#
+# a companion matrix: its characteristic polynomial is $s^n + (a_{n-1} + l_n)s^{n-1} + \dots + (a_0 + l_1)$.
+# Matching it with the desired $\alpha(s) = s^n + \alpha_{n-1}s^{n-1} + \dots + \alpha_0$ gives
+# $l_{i+1} = \alpha_i - a_i$. (The slide's matrix shows its second row as all zeros; in general the ones
+# continue on the superdiagonal, as here.) For the motor, $n = 2$:
+
+# %%
+a = np.poly(A)                                       # 1, a1, a0
+alpha = np.poly([-3000.0, -4000.0])                  # 1, α1, α0
+L_canonical = np.array([[alpha[2] - a[2]], [alpha[1] - a[1]]])      # l1 = α0 − a0, l2 = α1 − a1
+Ob = control.obsv(A, C)
+o1 = np.linalg.solve(Ob, [0.0, 1.0])                 # lab 05's recipe: T = [o1, A o1], x = T x_O
+T_obs = np.column_stack([o1, A @ o1])
+A_O, c_O = np.linalg.solve(T_obs, A @ T_obs), C @ T_obs
+print(f"a(s): a1 = {a[1]:.5g}, a0 = {a[2]:.5g};  α(s): α1 = {alpha[1]:.5g}, α0 = {alpha[2]:.5g}")
+print("A_O =", shown(A_O, 6), " c_O =", shown(c_O.ravel(), 6), " L_O = (α0 − a0, α1 − a1) =",
+      shown(L_canonical.ravel(), 6))
+print("eig(A_O − L_O c_O):", analysis.format_poles(np.linalg.eigvals(A_O - L_canonical @ c_O)))
+L_back = T_obs @ L_canonical                         # the same observer in the coordinates (i, ω)
+print("back in (i, ω): L = T L_O =", shown(L_back.ravel()), "; design.observer_gain:", shown(L_demo.ravel()),
+      "; control.place on (Aᵀ, Cᵀ):", shown(control.place(A.T, C.T, [-3000.0, -4000.0]).ravel()))
+try:
+    design.observer_gain(np.diag([-2.0, -1.0]), [[1.0, 0.0]], [-5.0, -6.0])
+except ValueError as error_message:
+    print("an unobservable pair:", error_message)
+
+# %% [markdown]
+# ## 5 State feedback on the estimate; the separation principle
+#
+# The controller uses the estimate: $u = -K\hat{\mathbf x} + Vw$. The observer then runs with
+# $\dot{\hat{\mathbf x}} = (A - BK - LC)\hat{\mathbf x} + BVw + Ly$. Take the error $\mathbf e = \mathbf x -
+# \hat{\mathbf x}$ as the second half of the state; since $-K\hat{\mathbf x} = -K\mathbf x + K\mathbf e$,
+#
+# $$\begin{pmatrix}\dot{\mathbf x} \\ \dot{\mathbf e}\end{pmatrix} =
+#   \begin{pmatrix} A - BK & BK \\ 0 & A - LC \end{pmatrix}\begin{pmatrix}\mathbf x \\ \mathbf e\end{pmatrix}
+#   + \begin{pmatrix} BV \\ 0\end{pmatrix} w, \qquad y = (C\;\; 0)\begin{pmatrix}\mathbf x \\ \mathbf e\end{pmatrix},
+#   \qquad \begin{pmatrix}\mathbf x(0) \\ \mathbf e(0)\end{pmatrix} = \begin{pmatrix}\mathbf x_0 \\ \mathbf x_0 -
+#   \hat{\mathbf x}_0\end{pmatrix}.$$
+#
+# The matrix is block triangular, so its eigenvalues are those of $A - BK$ together with those of $A - LC$:
+# the **separation principle**. The observer does not change the eigenvalues of the state-feedback loop (its
+# stability), and $K$ and $L$ can be designed apart. The error is neither controllable from $w$ (its input
+# block is 0) nor does it show in the transfer function $w \to y$, which is that of state feedback alone.
+#
+# **The procedure** on the DC motor: (1) check controllability and observability; (2) design $K$ as if the
+# state were measured — here the closed-loop poles $-300$, $-400$ and the prefilter $V$ for the speed;
+# (3) put the observer poles "far" left of them — here five times faster, $-1500$, $-2000$; (4) design $L$.
+
+# %%
+report = analysis.rank_report(A, B, C)
+print(f"(1) controllable: {report.controllable} (rank C_r = {report.controllable_rank}), "
+      f"observable: {report.observable} (rank O_b = {report.observable_rank})")
+K = design.place_poles(A, B, [-300.0, -400.0])
+V = design.prefilter(A, B, C, K)
+L = design.observer_gain(A, C, [-1500.0, -2000.0])
+print("(2) K =", shown(K.ravel()), f" V = {V:.4g}   (4) L =", shown(L.ravel()))
+overall = np.block([[A - B @ K, B @ K], [np.zeros((2, 2)), A - L @ C]])
+with_observer = loops.observer_loop(motor, K, L, V, control_input="u", disturbance_input="M_L")
+without = loops.state_feedback_loop(motor, K, V, control_input="u", disturbance_input="M_L")
+print("eigenvalues of the (x, e) matrix:", analysis.format_poles(np.linalg.eigvals(overall)))
+print("of A − B K:", analysis.format_poles(np.linalg.eigvals(A - B @ K)), "  of A − L C:",
+      analysis.format_poles(np.linalg.eigvals(A - L @ C)))
+print("of the loop (x, x̂) of loops.observer_loop:", analysis.format_poles(with_observer.poles()))
+print(f"the same transfer function w → y with and without the observer: "
+      f"{analysis.same_frequency_response(with_observer.channel('y', 'r'), without.channel('y', 'r'))}")
+
+# %% [markdown]
+# **Too slow or too fast.** The observer's poles decide how fast a wrong initial estimate is forgotten
+# — and how much of the measurement noise reaches the control input through $L$. The motor's speed loop
+# (reference 10 rad/s), the observer started at $\hat{\mathbf x}_0 = 0$ while the motor turns at 5 rad/s,
+# the speed measured with noise of standard deviation 0.2 rad/s (drawn once, seed 10), observer poles 1, 20
+# and 200 times those of $A - BK$. The table gives what the wrong start costs (the largest deviation of
+# $\omega$ from the loop started with the right estimate) and what the noise costs (the spread of $u$):
+
+# %%
+t_speed = sim.time_grid(0.06, 1201)
+noise = 0.2 * np.random.default_rng(10).normal(size=t_speed.size)
+fig, (ax_y, ax_u) = plt.subplots(1, 2, figsize=(10.0, 3.3))
+print(f"{'observer poles':>20s} {'|L|':>9s} {'wrong start: max |Δω| in rad/s':>32s} {'noise: std of u in V':>21s}")
+for factor, style in ((1.0, ":"), (20.0, "-"), (200.0, "--")):
+    L_factor = design.observer_gain(A, C, factor * np.array([-300.0, -400.0]))
+    loop = loops.observer_loop(motor, K, L_factor, V, control_input="u", disturbance_input="M_L")
+    response = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 0.0], r=10.0, n=noise)
+    wrong_start = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 0.0], r=10.0).omega
+    right_start = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 5.0], r=10.0).omega
+    noisy_only = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 5.0], r=10.0, n=noise).u
+    ax_y.plot(t_speed * 1e3, response.omega, style, label=f"{factor:g} × (A − B K)")
+    ax_u.plot(t_speed * 1e3, response.u, style, linewidth=1.0, label=f"{factor:g} ×")
+    print(f"{analysis.format_poles(np.linalg.eigvals(A - L_factor @ C)):>20s} {np.linalg.norm(L_factor):9.3g} "
+          f"{np.max(np.abs(wrong_start - right_start)):32.3g} {np.std(noisy_only[600:]):21.3g}")
+plots.time_axes(ax_y, "speed ω", "rad/s", "true speed (clipped at ±40)", xlabel="time t in ms")
+ax_y.set_ylim(-40.0, 40.0)
+plots.time_axes(ax_u, "voltage u", "V", "control input (clipped at ±40)", xlabel="time t in ms")
+ax_u.set_ylim(-40.0, 40.0)
+ax_y.legend(loc="lower right")
+plt.show()
+
+# %% [markdown]
+# As slow as the loop (1×), the wrong estimate stays in the loop and throws the speed far off — and for
+# this motor a slow observer even needs a *large* $L$: it has to slow down the fast electrical mode
+# ($-4968$ 1/s), which takes gain just as speeding up does. A few times faster than the plant (20×:
+# $-6000$, $-8000$) the start is forgotten within a millisecond at a small $L$; far faster (200×) the gain
+# grows by orders of magnitude and passes the measurement noise to the voltage. "Far left" means a few
+# times faster than $A - BK$ — and than the plant's own modes — not as fast as possible.
+#
+# ## 6 Explore: the observer's poles and the initial error
+#
+# The motor with its observer beside it ($u = 1$ V) or the speed loop on the estimate. The observer poles
+# are a factor times the plant's eigenvalues; the initial estimation error and the noise on the measured
+# speed are yours. The pole map shows the observer's poles (orange) beside the plant's, or those of
+# $A - BK$ in the loop (grey). The noise sequence is drawn once.
+
+# %% tags=["nbval-ignore-output"]
+t_explore = sim.time_grid(0.05, 1001)
+unit_noise = np.random.default_rng(10).normal(size=t_explore.size)
+plant_poles = np.linalg.eigvals(A)
+feedback_poles = np.linalg.eigvals(A - B @ K)
+zero_gain = np.zeros((1, 2))
+
+
+def observer_frame(factor, error_current, error_speed, noise_level, setting):
+    in_loop = setting == "loop"
+    L_frame = design.observer_gain(A, C, factor * plant_poles)
+    loop = loops.observer_loop(motor, K if in_loop else zero_gain, L_frame, V if in_loop else 1.0,
+                               control_input="u", disturbance_input="M_L")
+    start = [0.0, 0.0, -error_current, -error_speed]            # x_hat(0) = x(0) - e(0)
+    response = loop.simulate(t_explore, x0=start, r=10.0 if in_loop else 1.0, n=noise_level * unit_noise)
+    e_i = response.i - response.i_hat
+    observer_poles = np.linalg.eigvals(A - L_frame @ C)
+    later = t_explore >= 0.025
+    return widgets.Frame(
+        {"current": widgets.TimeData(t_explore, {"i": response.i, "i_hat": response.i_hat}),
+         "speed": widgets.TimeData(t_explore, {"omega": response.omega, "omega_hat": response.omega_hat}),
+         "error": widgets.TimeData(t_explore, {"e_i": e_i}),
+         "poles": widgets.PoleZeroData(observer_poles, reference=feedback_poles if in_loop else plant_poles)},
+        {"observer poles": analysis.format_poles(observer_poles),
+         "L": f"({L_frame[0, 0]:.3g}, {L_frame[1, 0]:.3g})",
+         "|e_i| at 1 ms": widgets.fmt(abs(e_i[20]), "A"),
+         "std of e_i, t ≥ 25 ms": widgets.fmt(np.std(e_i[later]), "A"),
+         "observer": "slower than the plant" if factor < 1 else "faster than the plant"},
+        banner="observer slower than the plant: the estimate lags" if factor < 1 else "")
+
+
+widgets.Explorer(
+    observer_frame,
+    {"factor": widgets.Param(0.2, 20.0, 1.0, scale="log", label="observer poles × plant's"),
+     "error_current": widgets.Param(-1.0, 1.0, 0.5, label="initial error e_i(0)", unit="A"),
+     "error_speed": widgets.Param(-20.0, 20.0, 10.0, label="initial error e_ω(0)", unit="rad/s"),
+     "noise_level": widgets.Param(0.0, 1.0, 0.0, label="noise on ω (std)", unit="rad/s"),
+     "setting": widgets.Choice({"observer beside the plant, u = 1 V": "beside",
+                                "speed loop u = −K x̂ + V w": "loop"}, "beside", label="setting")},
+    [[widgets.TimePanel([widgets.Curve("i", "true i"), widgets.Curve("i_hat", "estimate î", "--")],
+                        "current i", "A", key="current", legend="inside"),
+      widgets.TimePanel([widgets.Curve("e_i", "e_i = i − î")], "estimation error", "A", key="error",
+                        legend="inside")],
+     [widgets.TimePanel([widgets.Curve("omega", "true ω"), widgets.Curve("omega_hat", "estimate ω̂", "--")],
+                        "speed ω", "rad/s", key="speed", legend="inside"),
+      widgets.PoleZeroPanel(title="observer poles (×), plant or A − BK (grey)", reference_label="plant")]],
+    title="Luenberger observer of the DC motor", figsize=(9.6, 6.0))
+
+# %% [markdown]
+# Drag the factor below 1: the observer is then slower than the plant itself and the error outlives the
+# transient. Above about 5 the error is gone within a millisecond — until you add noise: then the
+# current's estimate becomes noisy in proportion to the factor.
+#
+# ## 7 The Kalman filter
+#
+# The Luenberger observer is made for **deterministic** systems: a constant gain $L$ and the error
+# dynamics $\dot{\mathbf e} = (A - LC)\mathbf e$. Real plants are driven by random disturbances and measured
+# with noise. Kalman (1960) treats the estimation as a stochastic problem:
+#
+# $$\dot{\mathbf x} = A\mathbf x + Bu + \mathbf v, \qquad y = C\mathbf x + w,$$
+#
+# with **process noise** $\mathbf v$ (it moves the states) and **measurement noise** $w$ (it corrupts the
+# output). Then $\dot{\mathbf e} = (A - LC)\,\mathbf e + \mathbf v - L w$: a large $L$ forgets the initial
+# error fast but lets more measurement noise in; a small one trusts the model and lets the process noise
+# accumulate. The noises are assumed Gaussian and white, with zero mean, uncorrelated in time and with
+# each other:
+#
+# $$E\{\mathbf v(t)\} = 0, \quad E\{\mathbf v(t)\mathbf v(\tau)^T\} = Q\,\delta(t - \tau), \quad
+#   E\{w(t)w(\tau)^T\} = R\,\delta(t - \tau), \quad E\{w(t)\mathbf v(\tau)^T\} = 0 .$$
+#
+# (The slide writes $\operatorname{cov}\{v(t), v(t)\} = Q\delta(t - \tau)$: the second argument is
+# $v(\tau)$. Its "variance towards infinity" is what $\delta(0)$ means: continuous white noise has
+# infinite variance; sampled, it has a finite one.) $Q$ and $R$ are the covariance matrices — the spread
+# of the disturbances. The reminder on correlation: $\rho_{X,Y} = \operatorname{cov}(X, Y)/(\sigma_X\sigma_Y)
+# \in [-1, 1]$, $\pm 1$ fully correlated, 0 uncorrelated (the slide writes the covariance as
+# $\sigma_{X,Y}^2$; it is $\sigma_{X,Y}$, not a square). For the noise sequences of this lab:
+
+# %%
+dt = 1e-4                                            # sampling time in s
+samples = 1000
+A_d, B_all = sim.zoh_matrices(motor.A, motor.B, dt)  # x_(k+1) = A_d x_k + B_d u_k + G m_k
+B_d, G = B_all[:, :1], B_all[:, 1:]                  # voltage; load-torque noise m_k (held over a sample)
+sigma_load, sigma_speed = 1e-3, 0.5                  # N m and rad/s
+rng = np.random.default_rng(10)
+unit_load, unit_speed = rng.normal(size=samples), rng.normal(size=samples)
+load_noise, speed_noise = sigma_load * unit_load, sigma_speed * unit_speed
+def two_decimals(value) -> str:
+    return f"{round(float(value), 2) + 0.0:.2f}"
+
+
+print(f"sample means {two_decimals(np.mean(unit_load))}, {two_decimals(np.mean(unit_speed))}; standard deviations "
+      f"{two_decimals(np.std(unit_load))}, {two_decimals(np.std(unit_speed))}; correlation coefficient ρ = "
+      f"{two_decimals(np.corrcoef(unit_load, unit_speed)[0, 1])}; of a sequence with itself one sample later "
+      f"{two_decimals(np.corrcoef(unit_load[1:], unit_load[:-1])[0, 1])}")
+
+# %% [markdown]
+# ### 7.1 The filter minimizes the error variance: the continuous-time gain
+#
+# The Kalman gain minimizes the mean square of the estimation errors, $\sum_i E\{e_i^2\}$. Like the LQR
+# (its dual, as Kalman noted), the optimal constant gain comes from a Riccati equation:
+#
+# $$L = P C^T R^{-1}, \qquad A P + P A^T - P C^T R^{-1} C P + Q = 0, \quad P = P^T > 0 .$$
+#
+# For the motor with the load-torque noise ($Q = G_c\,q\,G_c^T$ with $G_c$ the torque's input column and
+# $q$ its intensity) solved with scipy, against `control.lqe` (the Kalman–Bucy filter):
+
+# %%
+q_intensity, r_intensity = sigma_load**2 * dt, sigma_speed**2 * dt      # white-noise intensities of the samples
+P_c = scipy.linalg.solve_continuous_are(A.T, C.T, B_load @ B_load.T * q_intensity, [[r_intensity]])
+L_c = P_c @ C.T / r_intensity
+L_lqe = control.lqe(A, B_load, C, [[q_intensity]], [[r_intensity]])[0]
+print("L = P Cᵀ R⁻¹ =", shown(L_c.ravel()), "  control.lqe:", shown(np.asarray(L_lqe).ravel()))
+print("its error poles, eig(A − L C):", analysis.format_poles(np.linalg.eigvals(A - L_c @ C)))
+
+# %% [markdown]
+# ### 7.2 The discrete filter: predictor and corrector
+#
+# In discrete time, $\mathbf x_{k+1} = A\mathbf x_k + B u_k + \mathbf v_k$ and $y_k = C\mathbf x_k + w_k$
+# ($\mathbf x_k$ is the state at step $k$, $\mathbf x_{k+1}$ the next one — the slide's "previous state
+# (time step $k-1$)" for $\mathbf x_k$ is a slip). $\mathbf v_k \sim N(0, Q)$, $w_k \sim N(0, R)$. The filter
+# alternates two steps:
+#
+# 1. **time update** (predictor, a priori): $\hat{\mathbf x}_{k+1|k} = A\hat{\mathbf x}_k + Bu_k$,
+#    $P_{k+1|k} = A P_k A^T + Q$ — the covariance of
+#    $A(\mathbf x_k - \hat{\mathbf x}_k) + \mathbf v_k$, the cross terms vanishing because $\mathbf v_k$ is
+#    independent of the error;
+# 2. **measurement update** (corrector, a posteriori): $L_{k+1} = P_{k+1|k}C^T(CP_{k+1|k}C^T + R)^{-1}$,
+#    $\hat{\mathbf x}_{k+1} = \hat{\mathbf x}_{k+1|k} + L_{k+1}(y_{k+1} - C\hat{\mathbf x}_{k+1|k})$,
+#    $P_{k+1} = P_{k+1|k} - L_{k+1}CP_{k+1|k}$.
+#
+# Unlike Luenberger's constant $L$, the gain is updated at every step. Here is the loop, for the motor
+# sampled at $dt = 0.1$ ms, the load torque noisy ($Q = G\sigma_M^2G^T$, $\sigma_M = 10^{-3}$ N m) and
+# the speed measured with $\sigma_w = 0.5$ rad/s, a voltage step of 1 V, and the filter started unsure
+# ($P_0 = \operatorname{diag}(0.01, 1)$) from a wrong speed estimate of 5 rad/s:
+
+# %%
+Q_d = sigma_load**2 * G @ G.T
+R_d = np.array([[sigma_speed**2]])
+u_k = np.ones(samples)
+truth = np.empty((samples, 2))
+x = np.zeros(2)
+for k in range(samples):                             # the noisy plant
+    truth[k] = x
+    x = A_d @ x + B_d[:, 0] * u_k[k] + G[:, 0] * load_noise[k]
+y_k = truth[:, 1] + speed_noise                      # the measured speed
+
+x_hat, P = np.array([0.0, 5.0]), np.diag([0.01, 1.0])
+estimates, gains = np.empty((samples, 2)), np.empty((samples, 2))
+for k in range(samples):
+    L_k = P @ C.T / (C @ P @ C.T + R_d)             # measurement update
+    x_hat = x_hat + L_k[:, 0] * (y_k[k] - C[0] @ x_hat)
+    P = P - L_k @ C @ P
+    estimates[k], gains[k] = x_hat, L_k[:, 0]
+    x_hat = A_d @ x_hat + B_d[:, 0] * u_k[k]        # time update
+    P = A_d @ P @ A_d.T + Q_d
+
+library = design.kalman_filter(A_d, B_d, C, Q_d, R_d, y_k, u=u_k, x0=[0.0, 5.0], P0=np.diag([0.01, 1.0]))
+L_steady, P_steady = design.steady_kalman_gain(A_d, C, Q_d, R_d)
+L_dlqe = control.dlqe(A_d, np.eye(2), C, Q_d, R_d)[0]
+print(f"the loop above and design.kalman_filter agree: {np.allclose(estimates, library.x, rtol=1e-9, atol=1e-12)}")
+print("last gain L_k:", shown(gains[-1]), "  steady state from the Riccati equation:", shown(L_steady.ravel()),
+      "  control.dlqe (predictor form A L):", shown(np.linalg.solve(A_d, L_dlqe).ravel()), "after A⁻¹")
+
+# %%
+time_ms = np.arange(samples) * dt * 1e3
+fig, (ax_gain, ax_est) = plt.subplots(1, 2, figsize=(10.0, 3.3))
+ax_gain.semilogy(time_ms, np.abs(gains[:, 1]), label="|L_k| of ω")
+ax_gain.semilogy(time_ms, np.abs(gains[:, 0]), label="|L_k| of i")
+for value in np.abs(L_steady.ravel()):
+    ax_gain.axhline(value, color="0.5", linestyle=":", linewidth=1.0)
+plots.time_axes(ax_gain, "gain", "", "the gain converges (dotted: steady state)", xlabel="time t in ms")
+ax_gain.legend(loc="upper right")
+ax_est.plot(time_ms, y_k, ".", color="0.75", markersize=2, label="measured y")
+ax_est.plot(time_ms, truth[:, 1], label="true ω")
+ax_est.plot(time_ms, estimates[:, 1], "--", label="Kalman ω̂")
+plots.time_axes(ax_est, "speed ω", "rad/s", "estimate from noisy data", xlabel="time t in ms")
+ax_est.legend(loc="lower right")
+plt.show()
+print(f"gain of ω after 1 ms: {gains[10, 1]:.3g}, after 10 ms: {gains[100, 1]:.3g}, "
+      f"after 100 ms: {gains[-1, 1]:.3g} (steady state {L_steady[1, 0]:.3g})")
+
+# %% [markdown]
+# ### 7.3 Kalman against Luenberger on the same data
+#
+# The same measurements through a discrete Luenberger observer with constant gain, its error poles at
+# the continuous $-0.75\lambda_I$ and $-0.5\lambda_I$ (mapped by $z = e^{s\,dt}$; in the filter's form the
+# error obeys $\mathbf e_k = (A - LCA)\,\mathbf e_{k-1}$, so `observer_gain(A, C A, poles)`), and through
+# the steady-state Kalman filter (`design.run_estimator` with either gain). The variances of the errors
+# over the second half, when the start is forgotten:
+
+# %%
+lambda_current = -lab10.TASK.eigenvalues()[0]
+L_luenberger = design.observer_gain(A_d, C @ A_d, np.exp(np.array([-0.75, -0.5]) * lambda_current * dt))
+luenberger = design.run_estimator(A_d, B_d, C, L_luenberger, y_k, u=u_k, x0=[0.0, 5.0])
+kalman = design.run_estimator(A_d, B_d, C, L_steady, y_k, u=u_k, x0=[0.0, 5.0])
+second_half = slice(samples // 2, None)
+print(f"{'':24s} {'gain (i, ω)':>22s} {'var e_i in A²':>14s} {'var e_ω in (rad/s)²':>20s}")
+for name, estimate, gain in (("Luenberger", luenberger, L_luenberger), ("steady-state Kalman", kalman, L_steady),
+                             ("Kalman (varying gain)", library.x, gains[-1])):
+    errors = truth[second_half] - estimate[second_half]
+    print(f"{name:24s} {str(shown(np.ravel(gain))):>22s} {np.var(errors[:, 0]):14.3g} {np.var(errors[:, 1]):20.3g}")
+print(f"the measurement itself: var(y − ω) = {np.var(speed_noise[second_half]):.3g} (rad/s)²")
+
+# %%
+fig, ax = plt.subplots(figsize=(8.0, 3.2))
+ax.plot(time_ms, truth[:, 0], label="true i", linewidth=2)
+ax.plot(time_ms, luenberger[:, 0], label="Luenberger î", linewidth=0.8)
+ax.plot(time_ms, kalman[:, 0], "--", label="Kalman î")
+plots.time_axes(ax, "current i", "A", "the unmeasured current, estimated", xlabel="time t in ms")
+ax.legend(loc="upper right")
+plt.show()
+
+# %% [markdown]
+# The fast Luenberger observer trusts the noisy measurement and passes it to the current's estimate; the
+# Kalman filter weighs model and measurement by their variances and is orders of magnitude closer. With
+# a small $Q/R$ its gain is small — it forgets a wrong start slowly (the speed error of 5 rad/s above),
+# which the time-varying gain cures at the beginning, when $P$ is still large.
+#
+# **Extensions** (named in the lecture):
+# - the *extended* Kalman filter (EKF) linearizes a nonlinear model around the current estimate at each step;
+# - the *unscented* Kalman filter (UKF) propagates a few sample points through the nonlinear model instead,
+#   where linearizing fails;
+# - the Kalman–Schmidt filter reduces the dimension of the estimated state (some states only "considered");
+# - the Kalman–Bucy filter is the continuous-time filter of section 7.1.
+#
+# ## 8 Explore: how much to trust the model
+#
+# The same motor and data: the true noise levels and the filter's $Q/R$, as a factor on the true ratio
+# $\sigma_M^2/\sigma_w^2$ (1: the filter knows the noise). The Luenberger observer is the one of 7.3.
+# The noise sequences are those drawn above (seed 10), scaled.
+
+# %% tags=["nbval-ignore-output"]
+deterministic = np.empty((samples, 2))
+load_response = np.empty((samples, 2))
+x_det, x_load = np.zeros(2), np.zeros(2)
+for k in range(samples):                             # the truth is linear in the noise level: split it once
+    deterministic[k], load_response[k] = x_det, x_load
+    x_det = A_d @ x_det + B_d[:, 0] * u_k[k]
+    x_load = A_d @ x_load + G[:, 0] * unit_load[k]
+luenberger_parts = [design.run_estimator(A_d, B_d if part == 0 else None, C, L_luenberger, signal, u=u_k)
+                    for part, signal in enumerate((deterministic[:, 1], load_response[:, 1], unit_speed))]
+
+
+def kalman_frame(ratio, load_level, speed_level):
+    true_states = deterministic + load_level * load_response
+    measured = true_states[:, 1] + speed_level * unit_speed
+    L_frame, _ = design.steady_kalman_gain(A_d, C, ratio * load_level**2 * G @ G.T, [[speed_level**2]])
+    kalman_estimate = design.run_estimator(A_d, B_d, C, L_frame, measured, u=u_k)
+    luenberger_estimate = (luenberger_parts[0] + load_level * luenberger_parts[1]
+                           + speed_level * luenberger_parts[2])
+    late = slice(samples // 2, None)
+    var_kalman = np.var((true_states - kalman_estimate)[late, 0])
+    var_luenberger = np.var((true_states - luenberger_estimate)[late, 0])
+    error_poles = np.log(np.linalg.eigvals(A_d - L_frame @ C @ A_d).astype(complex)) / dt
+    return widgets.Frame(
+        {"current": widgets.TimeData(time_ms, {"i": true_states[:, 0], "luenberger": luenberger_estimate[:, 0],
+                                               "kalman": kalman_estimate[:, 0]}),
+         "speed": widgets.TimeData(time_ms, {"y": measured, "omega": true_states[:, 1],
+                                             "kalman": kalman_estimate[:, 1]})},
+        {"var e_i Kalman": widgets.fmt(var_kalman, "A²"), "var e_i Luenberger": widgets.fmt(var_luenberger, "A²"),
+         "Kalman better by": f"{var_luenberger / var_kalman:.3g} ×",
+         "Kalman gain (i, ω)": f"({L_frame[0, 0]:.2g}, {L_frame[1, 0]:.2g})",
+         "Kalman error poles": analysis.format_poles(error_poles)})
+
+
+widgets.Explorer(
+    kalman_frame,
+    {"ratio": widgets.Param(1e-4, 1e4, 1.0, scale="log", label="filter's Q/R × true"),
+     "load_level": widgets.Param(1e-4, 1e-2, 1e-3, scale="log", label="load noise σ_M", unit="N m"),
+     "speed_level": widgets.Param(0.02, 2.0, 0.5, scale="log", label="speed noise σ_w", unit="rad/s")},
+    [[widgets.TimePanel([widgets.Curve("i", "true i"), widgets.Curve("luenberger", "Luenberger î", color="C2"),
+                         widgets.Curve("kalman", "Kalman î", "--", color="C1")], "current i", "A", key="current")],
+     [widgets.TimePanel([widgets.Curve("y", "measured y", color="0.75"), widgets.Curve("omega", "true ω"),
+                         widgets.Curve("kalman", "Kalman ω̂", "--", color="C1")], "speed ω", "rad/s", key="speed")]],
+    title="Kalman filter against a Luenberger observer (time in ms)", figsize=(8.6, 5.6))
+
+# %% [markdown]
+# At a factor of 1 the Kalman filter's variance is the smallest; trusting the measurement more (large
+# factor) its gain grows towards the Luenberger observer's and so does its noise; trusting the model more
+# (small factor) it ignores the load's real disturbances. With little measurement noise the two come
+# close.
+#
+# ## 9 Hands-on session 10: an observer of the motor's current
+#
+# The DC motor without load $M_L$ (lecture ii), $R = 1$, $L = 0.0002$, $\Psi = 0.04$, $B = 0.0001$,
+# $J = 0.00005$ (in `lab10.TASK`; `lab10.TASK.motor()` is the model with states $(i, \omega)$, inputs
+# $(u, M_L)$ and the measured speed as output).
+#
+# ### Task 1 — the Luenberger observer
+#
+# Design a Luenberger observer that estimates the motor current online from the measured speed. Its poles
+# must lie in $[-\lambda_I, -0.5\lambda_I]$, where $-\lambda_I$ is the eigenvalue of the plant that belongs
+# to the current. Define `lambda_I` (a positive number, in 1/s) and the gain `L` (2 × 1).
+
+# %% exercise="10.task1" tags=["exercise"]
+# BEGIN SOLUTION
+eigenvalues, eigenvectors = np.linalg.eig(A)
+current_mode = np.argmax(np.abs(eigenvectors[0]))   # the eigenvector that points mostly along i
+lambda_I = -eigenvalues[current_mode].real
+L = design.observer_gain(A, C, [-0.9 * lambda_I, -0.6 * lambda_I])
+# END SOLUTION
+print(f"λ_I = {lambda_I:.4g} 1/s; observer poles {analysis.format_poles(np.linalg.eigvals(A - L @ C))}; "
+      f"L = {shown(np.ravel(L))}")
+
+# %% grade={"id": "10.task1", "points": 4} tags=["check"]
+lab10.task1(lambda_I, L)
+
+# %% [markdown]
+# ### Task 2 — the plant and the observer together
+#
+# Simulate the plant and your observer together (the slides say Simulink; here any simulation does:
+# `sim.simulate`, `control.forced_response`, `loops.observer_loop`, an ODE solver). Write a function
+# `observer_run(L, x0, x_hat0, M_L)` that returns `(x, x_hat)`, the true and the estimated states
+# $(i, \omega)$, each 2 × N on the grid `lab10.TASK.time_grid()` (0 to 0.1 s), for the voltage step
+# $u = 1$ V (`lab10.TASK.u`) from $t = 0$, the plant started at `x0` and the observer at `x_hat0`, and a
+# constant load torque `M_L` in N m acting from $t = 0$ — which the observer does not know. Then compare the
+# true and the estimated states for several initial values, and with a load torque of 2 mN m.
+
+# %% exercise="10.task2" tags=["exercise"]
+# BEGIN SOLUTION
+def observer_run(L, x0, x_hat0, M_L):
+    loop = loops.observer_loop(motor, [0.0, 0.0], L, lab10.TASK.u, control_input="u", disturbance_input="M_L")
+    response = loop.simulate(lab10.TASK.time_grid(), x0=np.r_[x0, x_hat0], r=1.0, d=M_L)
+    return (np.vstack([response.i, response.omega]), np.vstack([response.i_hat, response.omega_hat]))
+# END SOLUTION
+
+
+t_task = lab10.TASK.time_grid()
+
+
+def rounded(values) -> list:
+    return (np.round(np.asarray(values, dtype=float), 4) + 0.0).tolist()
+
+
+fig, axes = plt.subplots(1, 2, figsize=(10.0, 3.4))
+for (x0, x_hat0, load), style in ((([0.0, 0.0], [0.5, 10.0], 0.0), "-"), (([0.2, 5.0], [0.0, 0.0], 0.0), "--"),
+                                  (([0.0, 0.0], [0.0, 0.0], lab10.TASK.load), ":")):
+    x_true, x_est = observer_run(L, np.array(x0), np.array(x_hat0), load)
+    label = f"x̂0 = {x_hat0}, M_L = {load * 1e3:g} mN m"
+    axes[0].plot(t_task * 1e3, x_true[0], style, color="C0", label="true, " + label)
+    axes[0].plot(t_task * 1e3, x_est[0], style, color="C1", label="estimate")
+    axes[1].plot(t_task * 1e3, x_true[1], style, color="C0")
+    axes[1].plot(t_task * 1e3, x_est[1], style, color="C1")
+    print(f"x0 = {x0}, x̂0 = {x_hat0}, M_L = {load:g} N m: e at 2 ms = {rounded(x_true[:, 40] - x_est[:, 40])}, "
+          f"at 100 ms = {rounded(x_true[:, -1] - x_est[:, -1])} (i in A, ω in rad/s)")
+plots.time_axes(axes[0], "current i", "A", "true (blue) and estimated (orange)", xlabel="time t in ms")
+plots.time_axes(axes[1], "speed ω", "rad/s", xlabel="time t in ms")
+axes[0].set_xlim(0, 20)
+axes[0].legend(loc="upper right", fontsize=7)
+plt.show()
+
+# %% grade={"id": "10.task2", "points": 4} tags=["check"]
+lab10.task2(observer_run)
+
+# %% [markdown]
+# *Your answer (double-click to edit):* with the load torque, the estimate does not converge to the true
+# state. Why, and what would it take for the observer to estimate a constant load torque too?
+
+# %% [markdown]
+# ## Key takeaways
+#
+# - An observer is a model of the plant corrected by the output error, $\dot{\hat{\mathbf x}} = A\hat{\mathbf x}
+#   + Bu + L(y - C\hat{\mathbf x})$; its error obeys $\dot{\mathbf e} = (A - LC)\mathbf e$ whatever the input,
+#   and vanishes for every start when all eigenvalues of $A - LC$ are in the left half plane.
+# - $L$ is a state-feedback gain of the dual pair $(A^T, C^T)$: observers are designed with the same tools,
+#   and exist exactly for observable pairs.
+# - Separation: on the estimate, the loop's eigenvalues are those of $A - BK$ and of $A - LC$. Make the
+#   observer a few times faster than the loop — not as fast as possible, because measurement noise passes
+#   through $L$.
+# - The Kalman filter chooses the gain from the noise covariances $Q$ and $R$, step by step (time update,
+#   measurement update); its gain converges to the Riccati equation's, and on noisy data it beats any
+#   constant gain picked by pole placement.
+# - An observer only knows what its model knows: an unmeasured load torque biases the estimate.
