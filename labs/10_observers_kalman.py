@@ -264,7 +264,7 @@ plt.show()
 #
 # The motor with its observer beside it ($u = 1$ V) or the speed loop on the estimate. The observer poles
 # are a factor times the plant's eigenvalues; the initial estimation error and the noise on the measured
-# speed are yours. The pole map shows the observer's poles (orange) beside the plant's, or those of
+# speed are yours. The pole map shows the observer's poles (coloured) beside the plant's, or those of
 # $A - BK$ in the loop (grey). The noise sequence is drawn once.
 
 # %% tags=["nbval-ignore-output"]
@@ -612,7 +612,7 @@ for (x0, x_hat0, load), style in ((([0.0, 0.0], [0.5, 10.0], 0.0), "-"), (([0.2,
     axes[1].plot(t_task * 1e3, x_est[1], style, color="C1")
     print(f"x0 = {x0}, x̂0 = {x_hat0}, M_L = {load:g} N m: e at 2 ms = {rounded(x_true[:, 40] - x_est[:, 40])}, "
           f"at 100 ms = {rounded(x_true[:, -1] - x_est[:, -1])} (i in A, ω in rad/s)")
-plots.time_axes(axes[0], "current i", "A", "true (blue) and estimated (orange)", xlabel="time t in ms")
+plots.time_axes(axes[0], "current i", "A", "true (blue) and estimated (red)", xlabel="time t in ms")
 plots.time_axes(axes[1], "speed ω", "rad/s", xlabel="time t in ms")
 axes[0].set_xlim(0, 20)
 axes[0].legend(loc="upper right", fontsize=7)

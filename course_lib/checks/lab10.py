@@ -199,26 +199,36 @@ def _close(given, expected) -> bool:
     return bool(np.all(np.isfinite(given)) and np.all(np.abs(given - expected) <= 0.01 * scales + 1e-6))
 
 
+def _matches(given, expected) -> bool:
+    """The states within 1 % of their range, and the estimation errors x − x̂ within 5 % of theirs."""
+    if not _close(given, expected):
+        return False
+    error, wanted = given[:2] - given[2:], expected[:2] - expected[2:]
+    scales = np.max(np.abs(expected[:2]), axis=1, keepdims=True)
+    tolerance = 0.05 * np.max(np.abs(wanted), axis=1, keepdims=True) + 2e-3 * scales + 1e-6
+    return bool(np.all(np.abs(error - wanted) <= tolerance))
+
+
 def _compare(check: Check, gain, x0, x_hat0, load, given, t) -> None:
     expected = _reference(gain, x0, x_hat0, load)
-    if _close(given, expected):
+    if _matches(given, expected):
         return
     case = f"for x0 = {list(x0)}, x_hat0 = {list(x_hat0)}, M_L = {load:g} N m"
     check.require(_close(given[:2], expected[:2]) or not _close(given[[1, 0]], expected[:2]),
                   f"the true states {case} come out in the order (ω, i): return them as (i, ω).")
+    check.require(np.all(np.isfinite(given[2:])) and np.max(np.abs(given[2:])) < 1e3 * np.max(np.abs(expected[2:])),
+                  f"the estimates {case} run away: check the sign of the correction, + L (y − C x̂).")
     truth = compare_signals(t, given[1], expected[1], 0.01 * np.max(np.abs(expected[1])) + 1e-6)
     check.require(_close(given[:2], expected[:2]),
                   f"the true states {case} are not the motor's: ω at t = {truth.time:.3g} s is {truth.given:.4g} "
                   f"rad/s, the motor gives {truth.expected:.4g}. Drive the plant with u = {TASK.u:g} V and the load "
                   "torque M_L (it enters with −1/J), from x0.")
-    check.require(not (load and _close(given, _reference(gain, x0, x_hat0, load, knows_load=True))),
+    check.require(not (load and _matches(given, _reference(gain, x0, x_hat0, load, knows_load=True))),
                   f"{case} the estimate follows the loaded motor exactly: the observer cannot know M_L (it is not "
                   "measured), so its model has only the input u.")
-    check.require(not _close(given, _reference(gain, x0, x_hat0, load, without_input=True)),
+    check.require(not _matches(given, _reference(gain, x0, x_hat0, load, without_input=True)),
                   f"the estimates {case} miss the input: the observer is a model plus a correction, "
                   "x̂' = A x̂ + B u + L (y − C x̂), and needs B u.")
-    check.require(np.all(np.isfinite(given[2:])) and np.max(np.abs(given[2:])) < 1e3 * np.max(np.abs(expected[2:])),
-                  f"the estimates {case} run away: check the sign of the correction, + L (y − C x̂).")
     error = compare_signals(t, given[2], expected[2], 0.01 * np.max(np.abs(expected[2])) + 1e-6)
     raise CheckFailed(f"the estimates {case} differ from the observer's: î at t = {error.time:.3g} s is "
                       f"{error.given:.4g} A, the observer gives {error.expected:.4g} A. Start the observer at "
