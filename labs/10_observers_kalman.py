@@ -286,9 +286,11 @@ def observer_frame(factor, error_current, error_speed, noise_level, setting):
     observer_poles = np.linalg.eigvals(A - L_frame @ C)
     later = t_explore >= 0.025
     return widgets.Frame(
-        {"current": widgets.TimeData(t_explore, {"i": response.i, "i_hat": response.i_hat}),
-         "speed": widgets.TimeData(t_explore, {"omega": response.omega, "omega_hat": response.omega_hat}),
-         "error": widgets.TimeData(t_explore, {"e_i": e_i}),
+        {"current": widgets.TimeData(t_explore[::2], {"i": response.i[::2], "i_hat": response.i_hat[::2]},
+                                     window=(-1.5, 2.0)),
+         "speed": widgets.TimeData(t_explore[::2], {"omega": response.omega[::2],
+                                                    "omega_hat": response.omega_hat[::2]}, window=(-25.0, 40.0)),
+         "error": widgets.TimeData(t_explore[::2], {"e_i": e_i[::2]}, window=(-1.5, 1.5)),
          "poles": widgets.PoleZeroData(observer_poles, reference=feedback_poles if in_loop else plant_poles)},
         {"observer poles": analysis.format_poles(observer_poles),
          "L": f"({L_frame[0, 0]:.3g}, {L_frame[1, 0]:.3g})",
@@ -300,7 +302,7 @@ def observer_frame(factor, error_current, error_speed, noise_level, setting):
 
 widgets.Explorer(
     observer_frame,
-    {"factor": widgets.Param(0.2, 20.0, 1.0, scale="log", label="observer poles × plant's"),
+    {"factor": widgets.Param(0.2, 20.0, 3.0, scale="log", label="observer poles × plant's"),
      "error_current": widgets.Param(-1.0, 1.0, 0.5, label="initial error e_i(0)", unit="A"),
      "error_speed": widgets.Param(-20.0, 20.0, 10.0, label="initial error e_ω(0)", unit="rad/s"),
      "noise_level": widgets.Param(0.0, 1.0, 0.0, label="noise on ω (std)", unit="rad/s"),
@@ -316,7 +318,8 @@ widgets.Explorer(
     title="Luenberger observer of the DC motor", figsize=(9.6, 6.0))
 
 # %% [markdown]
-# Drag the factor below 1: the observer is then slower than the plant itself and the error outlives the
+# At a factor of 1 the gain is zero: the observer is the model alone, blind to the measurement. Drag the
+# factor below 1: the observer is then slower than the plant itself and the error outlives the
 # transient. Above about 5 the error is gone within a millisecond — until you add noise: then the
 # current's estimate becomes noisy in proportion to the factor.
 #
@@ -508,6 +511,7 @@ for k in range(samples):                             # the truth is linear in th
     x_load = A_d @ x_load + G[:, 0] * unit_load[k]
 luenberger_parts = [design.run_estimator(A_d, B_d if part == 0 else None, C, L_luenberger, signal, u=u_k)
                     for part, signal in enumerate((deterministic[:, 1], load_response[:, 1], unit_speed))]
+shown_samples = slice(None, None, 2)                 # every other sample is drawn: the lines stay readable
 
 
 def kalman_frame(ratio, load_level, speed_level):
@@ -522,10 +526,14 @@ def kalman_frame(ratio, load_level, speed_level):
     var_luenberger = np.var((true_states - luenberger_estimate)[late, 0])
     error_poles = np.log(np.linalg.eigvals(A_d - L_frame @ C @ A_d).astype(complex)) / dt
     return widgets.Frame(
-        {"current": widgets.TimeData(time_ms, {"i": true_states[:, 0], "luenberger": luenberger_estimate[:, 0],
-                                               "kalman": kalman_estimate[:, 0]}),
-         "speed": widgets.TimeData(time_ms, {"y": measured, "omega": true_states[:, 1],
-                                             "kalman": kalman_estimate[:, 1]})},
+        {"current": widgets.TimeData(time_ms[shown_samples], {"i": true_states[shown_samples, 0],
+                                                               "luenberger": luenberger_estimate[shown_samples, 0],
+                                                               "kalman": kalman_estimate[shown_samples, 0]},
+                                     window=(-1.0, 2.0)),
+         "speed": widgets.TimeData(time_ms[shown_samples], {"y": measured[shown_samples],
+                                                            "omega": true_states[shown_samples, 1],
+                                                            "kalman": kalman_estimate[shown_samples, 1]},
+                                   window=(-5.0, 30.0))},
         {"var e_i Kalman": widgets.fmt(var_kalman, "A²"), "var e_i Luenberger": widgets.fmt(var_luenberger, "A²"),
          "Kalman better by": f"{var_luenberger / var_kalman:.3g} ×",
          "Kalman gain (i, ω)": f"({L_frame[0, 0]:.2g}, {L_frame[1, 0]:.2g})",
