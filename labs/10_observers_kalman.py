@@ -314,10 +314,18 @@ widgets.Explorer(
                         legend="inside")],
      [widgets.TimePanel([widgets.Curve("omega", "true ω"), widgets.Curve("omega_hat", "estimate ω̂", "--")],
                         "speed ω", "rad/s", key="speed", legend="inside"),
-      widgets.PoleZeroPanel(title="observer poles (×), plant or A − BK (grey)", reference_label="plant")]],
-    title="Luenberger observer of the DC motor", figsize=(9.6, 6.0))
+      observer_map := widgets.PoleZeroPanel(title="observer poles (×), plant or A − BK (grey)",
+                                            reference_label="plant")]],
+    title="Luenberger observer of the DC motor", figsize=(9.6, 6.0),
+    pointer=[widgets.DragPoints(observer_map, [
+        widgets.Handle(f"observer pole {k + 1}", lambda values, k=k: values["factor"] * plant_poles[k].real,
+                       lambda s, values, k=k: {"factor": s.real / plant_poles[k].real}, real=True)
+        for k in range(2)])],
+    pointer_hint="Drag an observer pole × along the real axis: the factor follows (or use the slider).")
 
 # %% [markdown]
+# Drag an observer pole on the pole map: both move together, since the factor scales them both.
+#
 # At a factor of 1 the gain is zero: the observer is the model alone, blind to the measurement. Drag the
 # factor below 1: the observer is then slower than the plant itself and the error outlives the
 # transient. Above about 5 the error is gone within a millisecond — until you add noise: then the

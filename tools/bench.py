@@ -78,6 +78,19 @@ def main(paths: list[str]) -> int:
           "explorer on an ipympl canvas, whole figure redrawn. naive: a new figure per move with the "
           "high-level calls (loop: step_response + bode_plot; system: + poles; curves: compute + plot) "
           "and a PNG. ratio = naive / median. Targets: median <= 30 ms, ratio >= 8, jump <= 100 ms.")
+    dragged = [(lab, m) for lab, m in rows if m.get("pointer")]
+    if dragged:
+        print("\nPointer drags on the plot (ms per pointer move; the sliders follow)")
+        header = f"{'lab':<22} {'explorer':<40} {'n':>3} {'median':>7} {'p90':>7} {'naive':>7} {'ratio':>6}"
+        print(header)
+        print("-" * len(header))
+        for lab, m in dragged:
+            d = m["pointer"]
+            print(f"{lab:<22} {m['explorer'][:40]:<40} {d['pointer_moves']:>3} {1e3 * d['pointer_median']:>7.1f} "
+                  f"{1e3 * d['pointer_p90']:>7.1f} {1e3 * d['pointer_naive_median']:>7.1f} "
+                  f"{d['pointer_naive_median'] / d['pointer_median']:>5.1f}x")
+        print("A drag of the first marker (or along the locus) in 3-pixel moves, out and back; naive: the naive "
+              "pattern at the same parameter values. Targets: median <= 30 ms, ratio >= 8.")
     print("\nLab execution, top to bottom in a fresh kernel")
     for lab, elapsed in runs:
         print(f"{lab:<24} {elapsed:6.1f} s")

@@ -5,7 +5,9 @@ For every explorer the lab built it times, in the same kernel and the same run:
 - a drag: each slider over its whole range in small steps (median and p90 per move);
 - a jump: a click on the slider track, from one end to the other and back;
 - the naive pattern: a new figure, python-control's high-level calls and a PNG per move;
-- for loop explorers, the same explorer on an ipympl canvas whose whole figure is redrawn.
+- for loop explorers, the same explorer on an ipympl canvas whose whole figure is redrawn;
+- for explorers that take the pointer, a drag on the plot: small moves of the first marker (or along
+  the locus), each timed, and the naive pattern at the same parameter values.
 
 Prints one JSON line per explorer. ``STEPS`` and ``SLOW_STEPS`` come from the caller.
 """
@@ -27,7 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
 
 from course_lib import loops, widgets  # noqa: E402
 from course_lib.widgets.explorers import LoopFrames, SystemFrames  # noqa: E402
-from course_lib.widgets.testing import find_explorers, slider_positions, time_moves  # noqa: E402
+from course_lib.widgets.testing import find_explorers, pointer_targets, slider_positions, time_moves  # noqa: E402
 
 
 def _png(fig) -> None:
@@ -153,6 +155,32 @@ def jumps(explorer) -> list[float]:
     return times
 
 
+def pointer_drag(explorer, naive, steps: int, slow_steps: int) -> dict | None:
+    """Seconds per pointer move of a drag on the first target (there and back), and of the naive pattern."""
+    if explorer.pointer is None or not pointer_targets(explorer):
+        return None
+    start = explorer.values
+    x, y = pointer_targets(explorer)[0]
+    explorer.pointer.handle({"type": "mousedown", "dataX": x, "dataY": y, "buttons": 1})
+    times, seen = [], []
+    for k in range(steps):
+        offset = 3.0 * (k + 1 if k < steps // 2 else steps - k)     # out and back, 3 pixels a move
+        t0 = time.perf_counter()
+        explorer.pointer.handle({"type": "mousemove", "dataX": x - offset, "dataY": y - 0.5 * offset,
+                                 "buttons": 1})
+        times.append(time.perf_counter() - t0)
+        seen.append(explorer.values)
+    explorer.pointer.handle({"type": "mouseup"})
+    slow = []
+    for values in seen[:: max(1, len(seen) // slow_steps)][:slow_steps]:
+        t0 = time.perf_counter()
+        naive(values)
+        slow.append(time.perf_counter() - t0)
+    explorer.set(**start)
+    return {"pointer_moves": len(times), "pointer_median": statistics.median(times),
+            "pointer_p90": float(np.percentile(times, 90)), "pointer_naive_median": statistics.median(slow)}
+
+
 def measure_all(steps: int, slow_steps: int) -> None:
     """Print one JSON line of measurements per explorer alive in this kernel."""
     for index, explorer in enumerate(find_explorers()):
@@ -169,7 +197,8 @@ def measure_all(steps: int, slow_steps: int) -> None:
         print(json.dumps({"explorer": title, "kind": kind, "updates": len(fast),
                           "median": statistics.median(fast), "p90": float(np.percentile(fast, 90)),
                           "jump": statistics.median(jump), "canvas_median": redraw, "naive": naive_text,
-                          "naive_median": statistics.median(slow)}))
+                          "naive_median": statistics.median(slow),
+                          "pointer": pointer_drag(explorer, naive, steps, slow_steps)}))
 
 
 if __name__ == "__main__":
