@@ -288,11 +288,14 @@ class TimePanel(Panel):
         Relative heights of the upper and effort axes (the first alone without effort).
     legend : {"above", "inside"}, optional
         The legend in a row above the axes, or inside (lower right).
+    xlabel : str, optional
+        Label of the time axis, for a loop fast enough to be shown in ms (the data's ``t`` then in ms too).
     """
 
     def __init__(self, curves, ylabel: str, unit: str = "", *, effort=None, effort_label: str = "control input u",
                  effort_unit: str = "", events: dict | None = None, key: str = "response",
-                 title: str | None = None, heights: tuple = (1.4, 1.0), legend: str = "above"):
+                 title: str | None = None, heights: tuple = (1.4, 1.0), legend: str = "above",
+                 xlabel: str = "time t in s"):
         super().__init__(key)
         self.curves = sequence_of(curves, Curve)
         self.effort = sequence_of(effort, Curve) if effort is not None else ()
@@ -301,18 +304,19 @@ class TimePanel(Panel):
         self.title = title
         self.legend = one_of("legend", legend, ("above", "inside"))
         self.heights = tuple(heights) if self.effort else tuple(heights[:1])
+        self.xlabel = xlabel
 
     def _build(self) -> None:
         ylabel, unit, effort_label, effort_unit = self.labels
         ax_y = self.axes[0]
-        plots.time_axes(ax_y, ylabel, unit, title=self.title, xlabel="" if self.effort else "time t in s")
+        plots.time_axes(ax_y, ylabel, unit, title=self.title, xlabel="" if self.effort else self.xlabel)
         for curve in self.curves:
             self.lines[curve.key] = curve.plot(ax_y)
         if self.effort:
             ax_u = self.axes[1]
             ax_u.sharex(ax_y)
             ax_y.tick_params(labelbottom=False)
-            plots.time_axes(ax_u, effort_label, effort_unit)
+            plots.time_axes(ax_u, effort_label, effort_unit, xlabel=self.xlabel)
             for curve in self.effort:
                 self.lines[curve.key] = curve.plot(ax_u, color=curve.color or "C2")
         for at, label in self.events.items():
