@@ -114,12 +114,14 @@ for k in ([0.5, 0.0], [0.0, 0.05], [0.5, 0.05]):
 # %%
 s, K_P, K_D, g_l = sp.symbols("s K_P K_D g/l")
 X1, W = sp.symbols("X_1 W")
-# x1'' = (g/l) x1 + u*,  u* = (K_P + K_D s)(W - Y) with Y = -X1
-X1_of_W = sp.solve(sp.Eq(X1 * (s**2 - g_l), (K_P + K_D * s) * (W + X1)), X1)[0]
-numerator, denominator = sp.fraction(sp.together(-X1_of_W / W))
-if sp.Poly(denominator, s).LC().could_extract_minus_sign():          # write the denominator as s^2 + ...
-    numerator, denominator = -numerator, -denominator
-print(f"G(s) = Y/W = ({sp.expand(numerator)}) / ({sp.collect(sp.expand(denominator), s)})")
+# x1'' = (g/l) x1 + u*,  u* = (K_P + K_D s)(W - Y) with Y = -X1: an equation linear in X1, c1 X1 + c0 = 0
+equation = sp.Poly(X1 * (s**2 - g_l) - (K_P + K_D * s) * (W + X1), X1)
+c1, c0 = equation.all_coeffs()
+numerator, denominator = sp.fraction(sp.cancel(-(-c0 / c1) / W))        # G = Y/W = -X1/W
+lead = sp.Poly(denominator, s).LC()
+b1, b0 = sp.Poly(sp.expand(numerator / lead), s).all_coeffs()
+_, a1, a0 = sp.Poly(sp.expand(denominator / lead), s).all_coeffs()
+print(f"G(s) = (b1 s + b0) / (s² + a1 s + a0) with b1 = {b1}, b0 = {b0}, a1 = {a1}, a0 = {a0}")
 A_F = sp.Matrix([[0, 1], [g_l, 0]]) - sp.Matrix([0, 1]) * sp.Matrix([[-K_P, -K_D]])
 print("A_F = A − b k with k = (−K_P, −K_D):", A_F.tolist(), "  det(sE − A_F) =",
       sp.expand((s * sp.eye(2) - A_F).det()))

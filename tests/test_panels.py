@@ -125,3 +125,17 @@ def test_bode_panel_converts_an_unchanged_response_once_and_a_new_one_again():
     explorer.set(k=1.5)                                   # a new one: converted
     np.testing.assert_allclose(explorer.lines["G.magnitude"].get_ydata(),
                                analysis.magnitude_phase(1.5 * RESPONSE)[0])
+
+
+def test_time_panel_takes_the_label_of_its_time_axis():
+    def frame(k):
+        t = np.linspace(0.0, 5.0, 51)
+        return widgets.Frame({"response": widgets.TimeData(t, {"y": k * t, "u": -k * t})})
+
+    default = widgets.Explorer(frame, {"k": widgets.Param(0.5, 2.0, 1.0)},
+                               [widgets.TimePanel(["y"], "y", effort=["u"])])
+    in_ms = widgets.Explorer(frame, {"k": widgets.Param(0.5, 2.0, 1.0)},
+                             [widgets.TimePanel(["y"], "y", effort=["u"], xlabel="time t in ms")])
+    assert default.panels[0].axes[1].get_xlabel() == "time t in s"
+    assert in_ms.panels[0].axes[1].get_xlabel() == "time t in ms"
+    assert in_ms.panels[0].axes[0].get_xlabel() == ""                  # the upper axes shares the lower one's

@@ -183,11 +183,16 @@ def task3(t, y_without, y_with) -> None:
             raise CheckFailed("y_without and y_with are swapped: without the prefilter (V = 1) the speed settles "
                               "where the static gain of the closed loop puts it.")
         current_without, current_with = TASK.step_responses(t, C=[[1.0, 0.0]])
-        open_loop = _step(TASK.motor().A, TASK.motor().B, TASK.motor().C, t)
+        motor = TASK.motor()
+        open_loop = _step(motor.A, motor.B, motor.C, t)
+        plus = _step(motor.A + motor.B @ TASK.gain(), motor.B, motor.C, t)
         for name in given:
             signal = given[name]
             if _close(t, signal, current_without) or _close(t, signal, current_with):
                 raise CheckFailed(f"{name} is the current i, not the speed ω: take the output C = (0 1).")
+            if any(_close(t, signal, factor * plus) for factor in (1.0, TASK.prefilter())):
+                raise CheckFailed(f"{name} is the response of A + B K: with u = −K x + V w the closed loop is "
+                                  "x' = (A − B K) x + B V w.")
             if _close(t, signal, open_loop):
                 raise CheckFailed(f"{name} is the motor's step response without state feedback: both responses "
                                   "are of the closed loop A − B K; they differ only in V (1 without the prefilter).")
