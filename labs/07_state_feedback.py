@@ -652,8 +652,9 @@ for name in ("R", "L", "psi", "B", "J"):
 # The two desired poles as $s^2 + 2\zeta\omega_n s + \omega_n^2$: $\zeta < 1$ a complex pair
 # $-\zeta\omega_n \pm j\omega_n\sqrt{1-\zeta^2}$, $\zeta \ge 1$ two real poles $-\omega_n(\zeta \mp \sqrt{\zeta^2-1})$
 # (so $\zeta > 1$ and $\omega_n = \sqrt{\mu_1 \mu_2}$ reach any two real poles). The explorer places them
-# (`design.place_poles`), computes $V$ and shows the speed step with and without the prefilter, the voltage,
-# and the poles. Watch the gain's signs: the motor's electrical pole is at about $-4968$; asking for slower
+# (`design.place_poles`), computes $V$ and shows the speed step with and without the prefilter (the view
+# stays on 0 … 2.3 rad/s: without $V$ the speed often settles far outside it — the readout says where), the
+# voltage, and the poles. Watch the gain's signs: the motor's electrical pole is at about $-4968$; asking for slower
 # poles makes $\mathbf k$ negative — the feedback *slows* the current loop — and asking for fast poles costs
 # voltage at the step.
 
@@ -672,8 +673,8 @@ def placement_frame(omega_n, zeta):
     z = sim.simulate(A_m - b_m @ K, b_m * V, np.vstack([c_m, -K]), [[0.0], [V]], t, np.ones(t.size))
     metrics = analysis.step_metrics(t, z[0], 1.0)
     return widgets.Frame(
-        {"with": widgets.TimeData(1e3 * t, {"r": np.ones(t.size), "y": z[0], "u": z[1]}, include=(0.0, 1.1)),
-         "without": widgets.TimeData(1e3 * t, {"y1": z[0] / V}, include=(0.0, 1.0)),
+        {"response": widgets.TimeData(1e3 * t, {"r": np.ones(t.size), "y": z[0], "y1": z[0] / V, "u": z[1]},
+                                      window=(-0.3, 2.3)),
          "poles": widgets.PoleZeroData(poles, reference=motor_poles)},
         {"poles": analysis.format_poles(poles, 4), "K": str(shown(K.ravel(), 3)), "V": widgets.fmt(V, "V s/rad"),
          "overshoot": widgets.fmt(metrics.overshoot, "%"), "settling time": widgets.fmt(1e3 * metrics.settling_time, "ms"),
@@ -684,13 +685,12 @@ widgets.Explorer(
     placement_frame,
     {"omega_n": widgets.Param(30.0, 3000.0, 500.0, scale="log", label="ω_n", unit="rad/s"),
      "zeta": widgets.Param(0.2, 3.0, 0.7, scale="log", label="damping ζ")},
-    [[widgets.TimePanel([widgets.Curve("r", "reference w", ":", color="0.4"), widgets.Curve("y", "speed ω, with V")],
-                        "speed ω", "rad/s", effort=["u"], effort_label="voltage u", effort_unit="V", key="with",
-                        xlabel="time t in ms"),
-      widgets.TimePanel([widgets.Curve("y1", "speed ω, V = 1", color="C3")], "speed ω", "rad/s", key="without",
-                        legend="inside", xlabel="time t in ms")],
+    [[widgets.TimePanel([widgets.Curve("r", "reference w", ":", color="0.4"), widgets.Curve("y", "speed ω, with V"),
+                         widgets.Curve("y1", "speed ω, V = 1", "--", color="C3")],
+                        "speed ω", "rad/s", effort=["u"], effort_label="voltage u (with V)", effort_unit="V",
+                        xlabel="time t in ms")],
      [widgets.PoleZeroPanel(title="desired poles (×), motor (grey)")]],
-    title="Pole placement for the DC motor: the desired poles → K, V and the step response", figsize=(8.6, 5.2))
+    title="Pole placement for the DC motor: the desired poles → K, V and the step response", figsize=(8.6, 4.4))
 
 # %% [markdown]
 # The poles are always stable here (the sliders ask only for left-half-plane poles); what changes is the
