@@ -458,6 +458,9 @@ print(f"k with ½ J: {shown(K_half)} (the same {agreement(relative_difference(K_
 # poles); raise $q_i$ (the current, and so the torque, is penalized: the speed becomes slow).
 
 # %% tags=["nbval-ignore-output"]
+t_explore = sim.time_grid(0.06, 601)          # one window for every setting: the responses compare at a glance
+
+
 def lqr_frame(q_i, q_omega, r):
     Q_w, R_w = np.diag([q_i, q_omega]), np.array([[r]])
     P = scipy.linalg.solve_continuous_are(A_m, b_m, Q_w, R_w)
@@ -466,7 +469,7 @@ def lqr_frame(q_i, q_omega, r):
     poles = np.linalg.eigvals(A_m - b_m @ K)
     x_final = np.linalg.solve(b_m @ K - A_m, b_m * V).ravel()          # for w = 1 rad/s
     J = design.quadratic_cost(A_m, b_m, K, Q_w, R_w, -x_final)
-    t = sim.time_grid(min(max(analysis.default_horizon(poles, decays=6.0), 0.002), 0.5), 401)
+    t = t_explore
     z = sim.simulate(A_m - b_m @ K, b_m * V, np.vstack([c_m, -K]), [[0.0], [V]], t, np.ones(t.size))
     metrics = analysis.step_metrics(t, z[0], 1.0)
     return widgets.Frame(
@@ -669,7 +672,7 @@ def placement_frame(omega_n, zeta):
         poles = -omega_n * (zeta + np.array([-1.0, 1.0]) * np.sqrt(zeta**2 - 1.0))
     K = design.place_poles(A_m, b_m, poles)
     V = design.prefilter(A_m, b_m, c_m, K)
-    t = sim.time_grid(min(max(analysis.default_horizon(poles, decays=6.0), 0.002), 0.5), 401)
+    t = t_explore
     z = sim.simulate(A_m - b_m @ K, b_m * V, np.vstack([c_m, -K]), [[0.0], [V]], t, np.ones(t.size))
     metrics = analysis.step_metrics(t, z[0], 1.0)
     return widgets.Frame(
@@ -683,7 +686,7 @@ def placement_frame(omega_n, zeta):
 
 widgets.Explorer(
     placement_frame,
-    {"omega_n": widgets.Param(30.0, 3000.0, 500.0, scale="log", label="ω_n", unit="rad/s"),
+    {"omega_n": widgets.Param(100.0, 3000.0, 500.0, scale="log", label="ω_n", unit="rad/s"),
      "zeta": widgets.Param(0.2, 3.0, 0.7, scale="log", label="damping ζ")},
     [[widgets.TimePanel([widgets.Curve("r", "reference w", ":", color="0.4"), widgets.Curve("y", "speed ω, with V"),
                          widgets.Curve("y1", "speed ω, V = 1", "--", color="C3")],
