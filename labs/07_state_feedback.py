@@ -657,9 +657,10 @@ for name in ("R", "L", "psi", "B", "J"):
 # (so $\zeta > 1$ and $\omega_n = \sqrt{\mu_1 \mu_2}$ reach any two real poles). The explorer places them
 # (`design.place_poles`), computes $V$ and shows the speed step with and without the prefilter (the view
 # stays on 0 … 2.3 rad/s: without $V$ the speed often settles far outside it — the readout says where), the
-# voltage, and the poles. Watch the gain's signs: the motor's electrical pole is at about $-4968$; asking for slower
-# poles makes $\mathbf k$ negative — the feedback *slows* the current loop — and asking for fast poles costs
-# voltage at the step.
+# voltage, and the poles. Watch the sign of the current gain: $\operatorname{tr}(A - \mathbf b\mathbf k) =
+# -(R + k_1)/L - B/J$ is the sum of the poles, $-2\zeta\omega_n$. While that sum stays above the motor's
+# $-5002$ (its electrical pole alone is at about $-4968$), $k_1$ is negative — the feedback *slows* the current
+# loop; faster poles make it positive and cost voltage at the step.
 
 # %% tags=["nbval-ignore-output"]
 motor_poles = np.linalg.eigvals(A_m)
