@@ -685,6 +685,27 @@ def placement_frame(omega_n, zeta):
          "peak |u| (with V)": widgets.fmt(np.max(np.abs(z[1])), "V"), "y_∞ without V": widgets.fmt(1.0 / V, "rad/s")})
 
 
+def desired_poles(values) -> np.ndarray:
+    """The two desired poles for the sliders: the upper one of a pair (or the slower real one) first."""
+    omega_n, zeta = values["omega_n"], values["zeta"]
+    if zeta < 1.0:
+        return -zeta * omega_n + np.array([1j, -1j]) * omega_n * np.sqrt(1.0 - zeta**2)
+    return -omega_n * (zeta + np.array([-1.0, 1.0]) * np.sqrt(zeta**2 - 1.0))
+
+
+def place_pole(index):
+    """What dragging desired pole ``index`` to ``s`` does to omega_n and zeta."""
+    def move(s, values):
+        s = complex(min(s.real, -1.0), s.imag)
+        if s.imag != 0.0:                                   # a pair at s and its conjugate
+            return {"omega_n": abs(s), "zeta": -s.real / abs(s)}
+        others = desired_poles(values)
+        other = others[1 - index].real if values["zeta"] >= 1.0 else s.real   # a pair lands as a double pole
+        omega_n = np.sqrt(s.real * other)
+        return {"omega_n": omega_n, "zeta": -(s.real + other) / (2.0 * omega_n)}
+    return move
+
+
 widgets.Explorer(
     placement_frame,
     {"omega_n": widgets.Param(100.0, 3000.0, 500.0, scale="log", label="ω_n", unit="rad/s"),
@@ -693,10 +714,19 @@ widgets.Explorer(
                          widgets.Curve("y1", "ω with V = 1", "--", color="C3")],
                         "speed ω", "rad/s", effort=["u"], effort_label="voltage u (with V)", effort_unit="V",
                         xlabel="time t in ms")],
-     [widgets.PoleZeroPanel(title="desired poles (×), motor (grey)")]],
-    title="Pole placement for the DC motor: the desired poles → K, V and the step response", figsize=(8.6, 4.4))
+     [placement_map := widgets.PoleZeroPanel(title="desired poles (×), motor (grey)")]],
+    title="Pole placement for the DC motor: the desired poles → K, V and the step response", figsize=(8.6, 4.4),
+    pointer=[widgets.DragPoints(placement_map, [
+        widgets.Handle(f"desired pole {k + 1}", lambda values, k=k: desired_poles(values)[k], place_pole(k))
+        for k in (0, 1)])],
+    pointer_hint="Drag a desired pole × on the pole map (a pair moves mirrored; on the real axis the two "
+                 "split): ω_n and ζ follow (or use the sliders).")
 
 # %% [markdown]
+# **Drag the poles themselves**: grab a desired pole × on the pole map and move it; $K$, $V$ and the responses
+# follow. A complex pair moves mirrored; bring it down onto the real axis and it becomes a double pole, then
+# drag either real pole along the axis.
+#
 # The poles are always stable here (the sliders ask only for left-half-plane poles); what changes is the
 # price: the peak voltage grows with $\omega_n^2$, and the static gain without the prefilter,
 # $C(B\mathbf k - A)^{-1}B = \Psi/(LJ\,\alpha_0)$ with $\alpha_0 = \omega_n^2$, is far from 1 except by chance.
