@@ -129,8 +129,10 @@ print("A_F = A − b k with k = (−K_P, −K_D):", A_F.tolist(), "  det(sE − 
 # %% [markdown]
 # $G(s) = \dfrac{-(K_D s + K_P)}{s^2 - K_D s - (g/l + K_P)} = \dfrac{b_1 s + b_0}{s^2 + a_1 s + a_0}$ with
 # $a_0 = -(g/l + K_P)$, $a_1 = -K_D$, $b_0 = -K_P$, $b_1 = -K_D$: two gains set the two coefficients of the
-# characteristic polynomial, so they place both poles. Written as state feedback, PD control *is*
-# $u^* = -\mathbf k \mathbf x + w$ with $k_1 = -K_P$, $k_2 = -K_D$, and the closed loop
+# characteristic polynomial, so they place both poles. Written as state feedback, the **feedback part** of PD is
+# $-\mathbf k \mathbf x$ with $k_1 = -K_P$, $k_2 = -K_D$; the slides then drive the loop with $w$ directly,
+# $u^* = -\mathbf k \mathbf x + w$ — which changes the numerator and the static gain (PD feeds the reference
+# through $K_P w + K_D \dot w$), not the poles. The closed loop
 #
 # $$A_F = \begin{pmatrix}0 & 1\\ g/l + K_P & K_D\end{pmatrix}
 #       = \underbrace{\begin{pmatrix}0 & 1\\ g/l & 0\end{pmatrix}}_{A}
@@ -161,7 +163,7 @@ print(f"open loop: {analysis.format_poles(np.linalg.eigvals(A15))};  "
 print(f"design.place_poles gives k = {shown(design.place_poles(A15, b15, [-1, -2]))}")
 
 # %% [markdown]
-# Released at $\varphi(0) = 0.1$ rad, the rod without control falls ($e^{t}$), with $\mathbf k$ it returns to
+# Released at $\varphi(0) = 0.1$ rad, the rod without control falls ($0.1 \cosh t$), with $\mathbf k$ it returns to
 # upright in the time the poles $-1$, $-2$ set:
 
 # %%
@@ -202,19 +204,20 @@ print(f"a(s): {shown(np.poly(A3))};  alpha(s): {shown(np.poly(poles3))}")
 #
 # with $a(s) = s^n + a_{n-1}s^{n-1} + \dots + a_0$. Matching it with $\alpha(s)$ gives
 # $\mathbf k_C = (\alpha_0 - a_0, \;\dots,\; \alpha_{n-1} - a_{n-1})$ at once. Back in the original states,
-# $\mathbf x_C = T^{-1} \mathbf x$ (lab 05's recipe: $\mathbf c_1$ = last row of $C_r^{-1}$, rows
-# $\mathbf c_1 A^k$), so $u = -\mathbf k_C \mathbf x_C = -\mathbf k_C T^{-1}\mathbf x$: $\mathbf k = \mathbf k_C T^{-1}$.
+# $\mathbf x_C = T_C^{-1} \mathbf x$ (lab 05's recipe: $\mathbf c_1$ = last row of $C_r^{-1}$, rows
+# $\mathbf c_1 A^k$), so $u = -\mathbf k_C \mathbf x_C = -\mathbf k_C T_C^{-1}\mathbf x$: $\mathbf k = \mathbf k_C T_C^{-1}$.
+# ($T_C$ is this change of coordinates; the $T$ of Bass–Gura below is another matrix.)
 
 # %%
 def gain_by_canonical_form(A, b, poles):
     n = A.shape[0]
     Cr = control.ctrb(A, b)
     c1 = np.linalg.solve(Cr.T, np.eye(n)[-1])                 # last row of Cr^-1
-    T_inv = np.vstack([c1 @ np.linalg.matrix_power(A, k) for k in range(n)])
+    T_C_inv = np.vstack([c1 @ np.linalg.matrix_power(A, k) for k in range(n)])
     a = np.poly(A)[1:][::-1]                                  # a_0, a_1, ..., a_(n-1)
     alpha = np.real(np.poly(poles))[1:][::-1]                 # alpha_0, ..., alpha_(n-1)
     k_C = alpha - a
-    return (k_C @ T_inv).reshape(1, n)
+    return (k_C @ T_C_inv).reshape(1, n)
 
 
 k3_canonical = gain_by_canonical_form(A3, b3, poles3)
@@ -459,6 +462,18 @@ print(f"k with ½ J: {shown(K_half)} (the same {agreement(relative_difference(K_
 
 # %% tags=["nbval-ignore-output"]
 t_explore = sim.time_grid(0.06, 601)          # one window for every setting: the responses compare at a glance
+SUPPLY = 12.0                                 # V: a typical supply of a motor this size (300 rad/s at 12 V)
+
+
+def settling_text(metrics) -> str:
+    """The settling time in ms, or that it is beyond the window."""
+    return widgets.fmt(1e3 * metrics.settling_time, "ms") if np.isfinite(metrics.settling_time) else "> 60 ms"
+
+
+def effort_banner(peak: float) -> str:
+    """A warning when the voltage for a 1 rad/s step already exceeds the supply."""
+    return (f"peak voltage {peak:.3g} V for a 1 rad/s step — beyond a {SUPPLY:.0f} V supply: "
+            "the amplifier saturates" if peak > SUPPLY else "")
 
 
 def lqr_frame(q_i, q_omega, r):
@@ -477,7 +492,8 @@ def lqr_frame(q_i, q_omega, r):
          "poles": widgets.PoleZeroData(poles, reference=np.linalg.eigvals(A_m))},
         {"K": str(shown(K.ravel(), 3)), "V": widgets.fmt(V, "V s/rad"), "poles": analysis.format_poles(poles, 4),
          "J of the step": widgets.fmt(J), "overshoot": widgets.fmt(metrics.overshoot, "%"),
-         "settling time": widgets.fmt(1e3 * metrics.settling_time, "ms"), "peak |u|": widgets.fmt(np.max(np.abs(z[1])), "V")})
+         "settling time": settling_text(metrics), "peak |u|": widgets.fmt(np.max(np.abs(z[1])), "V")},
+        banner=effort_banner(float(np.max(np.abs(z[1])))))
 
 
 widgets.Explorer(
@@ -581,12 +597,15 @@ print(f"V = N_u + k N_x = {N_u + float((k15 @ N_x)[0]):.3g}  (section 5: {V15:.3
 #   + \begin{pmatrix} -1 \\ \mathbf 0\end{pmatrix} w, \qquad
 #   u = -(k_0 \;\; \mathbf k_1)\begin{pmatrix} x_0 \\ \mathbf x\end{pmatrix}.$$
 #
-# The slide's closed loop, $\begin{bmatrix} 0 & k_0 \mathbf c^T \\ 1 & A - B\mathbf k_1 \end{bmatrix}$ with the input
-# $-\begin{bmatrix} k_0 \\ \mathbf 0\end{bmatrix} w$, is garbled (the blocks do not even have consistent sizes).
 # Substituting $u$ gives
 #
 # $$\begin{pmatrix}\dot x_0 \\ \dot{\mathbf x}\end{pmatrix} = \begin{pmatrix} 0 & \mathbf c^T \\ -\mathbf b k_0 & A - \mathbf b \mathbf k_1\end{pmatrix}
 #   \begin{pmatrix} x_0 \\ \mathbf x\end{pmatrix} + \begin{pmatrix} -1 \\ \mathbf 0\end{pmatrix} w .$$
+#
+# The slide's closed loop, $\begin{bmatrix} 0 & k_0 \mathbf c^T \\ 1 & A - B\mathbf k_1 \end{bmatrix}$ with the input
+# $-\begin{bmatrix} k_0 \\ \mathbf 0\end{bmatrix} w$, is the same loop in the **scaled** integral state $z = k_0 x_0$
+# ($\dot z = k_0 \mathbf c^T \mathbf x - k_0 w$, $u = -z - \mathbf k_1 \mathbf x$), with one misprint: the lower-left
+# block is $-\mathbf b$, not $1$. The cell below checks that both give the same transfer function.
 #
 # $(k_0, \mathbf k_1)$ are designed as before, by pole placement on the augmented pair — one pole more. In a
 # steady state $\dot x_0 = 0$ forces $y = w$ exactly, whatever the load or the parameters, as long as the loop
@@ -610,6 +629,12 @@ k_pf = design.place_poles(A_m, b_m, [-200.0, -400.0])
 V_pf = design.prefilter(A_m, b_m, c_m, k_pf)
 loop_prefilter = loops.state_feedback_loop(motor, k_pf, V_pf, control_input="u", disturbance_input="M_L")
 print(f"prefilter loop: k = {shown(k_pf)}, V = {V_pf:.4g}")
+# The slide's form, in the scaled state z = k0 x0, with -b in the lower-left block:
+slide_form = control.ss(np.block([[np.zeros((1, 1)), k0 * c_m], [-b_m, A_m - b_m @ k1]]), [[-k0], [0.0], [0.0]],
+                        np.hstack([[[0.0]], c_m]), 0)
+derived_form = control.ss(closed_aug, [[-1.0], [0.0], [0.0]], np.hstack([[[0.0]], c_m]), 0)
+print(f"the slide's scaled form (with −b) has the same transfer function: "
+      f"{analysis.same_frequency_response(slide_form, derived_form)}")
 
 # %% [markdown]
 # Now a speed step to 100 rad/s and, at 50 ms, a load torque $M_L = 0.01$ N m (the motor's second input);
@@ -629,7 +654,7 @@ for (name, loop), color in zip({"prefilter": loop_prefilter, "integral state": l
     print(f"{name:15s} load torque: ω at 120 ms = {response.y[-1]:.4g} rad/s", end="; ")
     response = warm_loops[name].simulate(t_dist, r=100.0)
     ax_model.plot(t_dist * 1e3, response.y, color=color, label=name)
-    print(f"R + 20 %: ω at 120 ms = {response.y[-1]:.4g} rad/s")
+    print(f"R + 20 %: ω at 120 ms = {response.y[-1]:.4g} rad/s, finally {warm_loops[name].gain('y', 'r') * 100:.4g}")
 for ax, title in ((ax_load, "load torque 0.01 N m from 50 ms"), (ax_model, "the motor's R 20 % higher")):
     ax.axhline(100.0, color="0.4", linestyle=":")
     plots.time_axes(ax, "speed ω", "rad/s", title, xlabel="time t in ms")
@@ -681,8 +706,9 @@ def placement_frame(omega_n, zeta):
                                       window=(-0.3, 2.3)),
          "poles": widgets.PoleZeroData(poles, reference=motor_poles)},
         {"poles": analysis.format_poles(poles, 4), "K": str(shown(K.ravel(), 3)), "V": widgets.fmt(V, "V s/rad"),
-         "overshoot": widgets.fmt(metrics.overshoot, "%"), "settling time": widgets.fmt(1e3 * metrics.settling_time, "ms"),
-         "peak |u| (with V)": widgets.fmt(np.max(np.abs(z[1])), "V"), "y_∞ without V": widgets.fmt(1.0 / V, "rad/s")})
+         "overshoot": widgets.fmt(metrics.overshoot, "%"), "settling time": settling_text(metrics),
+         "peak |u| (with V)": widgets.fmt(np.max(np.abs(z[1])), "V"), "y_∞ without V": widgets.fmt(1.0 / V, "rad/s")},
+        banner=effort_banner(float(np.max(np.abs(z[1])))))
 
 
 def desired_poles(values) -> np.ndarray:
@@ -741,8 +767,8 @@ widgets.Explorer(
 # ### Task 1 — pole placement
 #
 # Design the state feedback $u = -K x$ so that the closed loop has its poles at $\lambda_{1,2} = -1000, -100$.
-# Define `A`, `B`, `C` of the motor (input $u$ only) and the gain `K` (any route: `control.place`,
-# `control.acker`, `design.place_poles`, by hand).
+# `A`, `B`, `C` of the motor (input $u$ only) are given in the cell; compute the gain `K` (any route:
+# `control.place`, `control.acker`, `design.place_poles`, by hand).
 
 # %% exercise="07.task1" tags=["exercise"]
 R_a, L_a, psi, B_f, J_r = lab07.TASK.R, lab07.TASK.L, lab07.TASK.psi, lab07.TASK.B, lab07.TASK.J
@@ -760,7 +786,7 @@ lab07.task1(K)
 # %% [markdown]
 # Both gains are negative. The motor's poles are at about $-34$ (mechanical) and $-4968$ (electrical): the
 # electrical one is faster than the $-1000$ asked for, so the feedback has to slow it down — a positive
-# current feedback ($k_1 < 0$) partly cancels the resistance $R$ — while the sum of the poles drops from
+# current feedback ($k_1 < 0$) partly cancels the resistance $R$ — while the sum of the poles rises from
 # $-5002$ to $-1100$.
 #
 # ### Task 2 — the prefilter

@@ -327,7 +327,8 @@ def _pointer_notebooks() -> list[Path]:
 
 POINTER_EXPLORERS = ("import json as _j; from course_lib.widgets.testing import find_explorers as _f, "
                      "pointer_targets as _p; print(_j.dumps([{'title': e.title, 'targets': _p(e), "
-                     "'values': {k: float(v) for k, v in e.values.items()}} for e in _f() if e.pointer]))")
+                     "'values': {k: v if isinstance(v, str) else float(v) for k, v in e.values.items()}} "
+                     "for e in _f() if e.pointer]))")
 
 # Resolve with the milliseconds from the next pointer move over the plot until it shows new pixels.
 ARM_MOVE = """(plot) => {
@@ -339,7 +340,12 @@ ARM_MOVE = """(plot) => {
         const armed = performance.now();
         while (performance.now() - armed < 10000) {
             await frame();
-            if (moved !== null && plot.src !== before) { await plot.decode(); await frame(); return performance.now() - moved; }
+            if (moved !== null && plot.src !== before) {
+                // A newer image may replace this one while it decodes: then wait for that one.
+                try { await plot.decode(); } catch (error) { continue; }
+                await frame();
+                return performance.now() - moved;
+            }
         }
         return -1;
     })();

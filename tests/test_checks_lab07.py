@@ -101,12 +101,19 @@ def test_task2_names_the_usual_mistakes(V, words):
         lab07.task2(V, K_RIGHT)
 
 
-def test_task2_judges_v_with_the_students_own_gain(capsys):
+def test_task2_asks_for_the_gain_of_task1_first():
     K_other = control.place(A, B, [-500.0, -200.0])
-    lab07.task2(design.prefilter(A, B, C, K_other), K_other)
-    assert "not the gain of task 1" in capsys.readouterr().out
+    with pytest.raises(CheckFailed, match="make task 1 pass first"):
+        lab07.task2(design.prefilter(A, B, C, K_other), K_other)
+    with pytest.raises(CheckFailed, match="make task 1 pass first"):          # the poles of A + B K
+        lab07.task2(design.prefilter(A, B, C, -K_RIGHT), -K_RIGHT)
     with pytest.raises(CheckFailed, match="pole at the origin"):
         lab07.task2(1.0, control.place(A, B, [0.0, -100.0]))
+
+
+def test_task1_names_a_rounded_gain():
+    with pytest.raises(CheckFailed, match="looks rounded"):
+        lab07.task1(np.round(K_RIGHT, 4))
 
 
 T = np.linspace(0.0, 0.06, 601)
@@ -186,3 +193,18 @@ def test_the_exact_reference_matches_a_fine_simulation():
     np.testing.assert_allclose(y_without, responses_by_loops(T)[0], atol=1e-9)
     np.testing.assert_allclose(y_with, responses_by_python_control(T)[1], atol=1e-12)
     np.testing.assert_allclose(1.0 / lab07.TASK.prefilter(), 40.0, rtol=1e-12)
+
+
+def test_task3_forgives_a_response_recorded_one_sample_late(capsys):
+    without, with_prefilter = responses_by_python_control(T)
+    late = lambda y: np.concatenate([[0.0], y[:-1]])
+    lab07.task3(T, late(without), late(with_prefilter))
+    assert capsys.readouterr().out.startswith("✅")
+
+
+def test_task3_names_milliseconds_and_a_zero_response():
+    without, with_prefilter = responses_by_python_control(T)
+    with pytest.raises(CheckFailed, match="milliseconds"):
+        lab07.task3(1e3 * T, without, with_prefilter)
+    with pytest.raises(CheckFailed, match="zero everywhere"):
+        lab07.task3(T, without, 0.0 * with_prefilter)

@@ -231,3 +231,18 @@ class TestMagnitudeOptimum:
     def test_plants_it_does_not_apply_to_are_refused_with_a_reason(self, plant, message):
         with pytest.raises(ValueError, match=message):
             design.magnitude_optimum_pi(plant)
+
+
+def test_the_uncontrollable_mode_is_named():
+    with pytest.raises(ValueError, match=r"cannot be moved by state feedback: -1 "):
+        design.place_poles([[-2, 1], [0, -1]], [1, 0], [-3, -4])
+
+
+def test_a_complex_system_matrix_is_refused():
+    with pytest.raises(ValueError, match="real matrices"):
+        design.place_poles([[0, 1j], [0, 0]], [0, 1], [-1, -2])
+
+
+def test_no_prefilter_for_an_unstable_loop():
+    with pytest.raises(ValueError, match="not stable"):
+        design.prefilter([[0, 1], [0, 0]], [0, 1], [1, 0], [[-2, 3]])

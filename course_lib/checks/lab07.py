@@ -122,6 +122,11 @@ def task1(K) -> None:
             if _places(A, full.B[:, 1:], K, poles):
                 raise CheckFailed(f"eig(A − B K) = {shown}: K was placed through the load-torque input M_L. The "
                                   "controller acts through the voltage u: the first column of B.")
+            placed = np.sort(np.linalg.eigvals(A - B @ K).real)
+            if np.all(np.abs(np.linalg.eigvals(A - B @ K).imag) < 1e-9) and np.allclose(placed, np.sort(poles), rtol=0.02):
+                raise CheckFailed(f"eig(A − B K) = {shown} 1/s: close to {analysis.format_poles(poles, 4)}, but not "
+                                  "there — K looks rounded. The poles are sensitive to the gain on the current: keep "
+                                  "K at full precision.")
             raise CheckFailed(f"eig(A − B K) = {shown} 1/s, not {analysis.format_poles(poles, 4)}: check that A and B "
                               "are the motor's with the task's values (states i, ω, input u) and that K is the "
                               "gain your placement returned.")
@@ -141,6 +146,10 @@ def task2(V, K) -> None:
         check.require(np.min(np.abs(np.linalg.eigvals(closed))) > 1e-9 * np.linalg.norm(closed),
                       "with this K the closed loop has a pole at the origin: it has no static gain to invert. "
                       "Make task 1 pass first.")
+        check.require(_places(A, B, K, np.array(TASK.poles)),
+                      f"K places the poles at {analysis.format_poles(np.linalg.eigvals(A - B @ K), 4)}, not at "
+                      f"{analysis.format_poles(np.array(TASK.poles), 4)}: make task 1 pass first — V belongs to "
+                      "the gain of task 1.")
         static = float((C @ np.linalg.solve(closed, B))[0, 0])
         reference = 1.0 / static
         if not np.isclose(V * static, 1.0, rtol=1e-3):
@@ -161,14 +170,15 @@ def task2(V, K) -> None:
             raise CheckFailed(f"with this V the closed loop's static gain V · C (B K − A)^-1 B is {V * static:.4g}, "
                               "not 1: the speed would not settle at the reference. Solve the steady state "
                               "0 = (A − B K) x + B V w, y = C x = w for V.")
-        task_gain = _places(A, B, K, np.array(TASK.poles))
-        check.passed(f"V · C (B K − A)^-1 B = 1: the speed settles at the reference"
-                     + ("" if task_gain else " (for your K, which is not the gain of task 1)"))
+        check.passed("V · C (B K − A)^-1 B = 1: the speed settles at the reference")
 
 
 def task3(t, y_without, y_with) -> None:
     """Task 3: the unit-step responses of the speed without (``V = 1``) and with the prefilter."""
     with Check("Task 3 (step responses without and with the prefilter)") as check:
+        check.require(not (np.asarray(t, dtype=float).size and np.max(np.asarray(t, dtype=float)) >= 10.0),
+                      "t reaches beyond 10: that looks like milliseconds. The model's time constants are in s: "
+                      "use a grid in s, e.g. np.linspace(0, 0.06, 601).")
         t = as_time_grid(t, TASK.t_final, "both responses have settled (five time constants of the pole at −100)",
                          "np.linspace(0, 0.06, 601)")
         given = {"y_without": as_signal("y_without", y_without, t.size),
@@ -188,6 +198,11 @@ def task3(t, y_without, y_with) -> None:
         plus = _step(motor.A + motor.B @ TASK.gain(), motor.B, motor.C, t)
         for name in given:
             signal = given[name]
+            if _close(t, signal, expected[name]):
+                continue
+            check.require(np.max(np.abs(signal)) > 1e-9,
+                          f"{name} is zero everywhere: the reference does not reach the loop (is V = 0, or the "
+                          "input of the simulation all zeros?).")
             if _close(t, signal, current_without) or _close(t, signal, current_with):
                 raise CheckFailed(f"{name} is the current i, not the speed ω: take the output C = (0 1).")
             if any(_close(t, signal, factor * plus) for factor in (1.0, TASK.prefilter())):
@@ -197,13 +212,12 @@ def task3(t, y_without, y_with) -> None:
                 raise CheckFailed(f"{name} is the motor's step response without state feedback: both responses "
                                   "are of the closed loop A − B K; they differ only in V (1 without the prefilter).")
             scale = _scale(signal, expected[name])
-            if scale is not None and not np.isclose(scale, 1.0, rtol=1e-3) and _close(t, signal, scale * expected[name]):
-                raise CheckFailed(f"{name} has the right shape but {scale:.3g} times the size: the task asks for the "
+            if scale is not None and abs(scale - 1.0) > 0.02 and _close(t, signal, scale * expected[name]):
+                raise CheckFailed(f"{name} has the right shape but {scale:.3f} times the size: the task asks for the "
                                   "response to a unit step w = 1 rad/s (and V only in y_with).")
             _require_close(check, t, signal, expected[name], name)
         static = 1.0 / TASK.prefilter()
-        check.passed(f"for w = 1 rad/s the speed tends to {static:.3g} rad/s without the prefilter (the closed "
-                     f"loop's static gain; error {1.0 - static:.3g} rad/s), to the reference with it")
+        check.passed("both responses are the closed loop's; with the prefilter the speed settles at the reference")
 
 
 def _tolerance(expected) -> float:

@@ -21,6 +21,8 @@ _METHODS = ("ackermann", "bass-gura")
 
 
 def _plant(A, B) -> tuple[np.ndarray, np.ndarray]:
+    if any(not isinstance(X, str) and np.iscomplexobj(np.asarray(X)) for X in (A, B)):
+        raise ValueError("A and B must be real matrices: a complex entry would be dropped silently.")
     A = np.atleast_2d(np.asarray(A, dtype=float))
     n = A.shape[0]
     if A.ndim != 2 or A.shape != (n, n):
@@ -45,6 +47,17 @@ def _desired_poles(poles, n: int) -> np.ndarray:
         raise ValueError(f"the pole {format_poles(unmatched[:1])} comes without its conjugate: a real gain K gives "
                          "a real characteristic polynomial, whose complex roots come in pairs a ± bj.")
     return poles
+
+
+def _uncontrollable_modes(A: np.ndarray, B: np.ndarray, rtol: float = 1e-8) -> np.ndarray:
+    """Eigenvalues λ of ``A`` with rank ``[A − λI, B] < n`` (the Popov–Belevitch–Hautus test)."""
+    n = A.shape[0]
+    fixed = []
+    for value in np.linalg.eigvals(A):
+        singular = np.linalg.svd(np.hstack([A - value * np.eye(n), B]), compute_uv=False)
+        if singular[-1] <= rtol * max(singular[0], 1.0):
+            fixed.append(value)
+    return np.array(fixed)
 
 
 def bass_gura_toeplitz(characteristic) -> np.ndarray:
@@ -116,8 +129,15 @@ def place_poles(A, B, poles, method: str = "ackermann") -> np.ndarray:
     poles = _desired_poles(poles, n)
     report = rank_report(A, B, np.zeros((1, n)))
     if not report.controllable:
-        raise ValueError(f"(A, B) is not controllable: rank C_r = {report.controllable_rank} < n = {n}, so "
-                         f"{n - report.controllable_rank} pole(s) of A cannot be moved by state feedback.")
+        fixed = _uncontrollable_modes(A, B)
+        if fixed.size:
+            raise ValueError(f"(A, B) is not controllable: rank C_r = {report.controllable_rank} < n = {n}, so "
+                             f"{n - report.controllable_rank} pole(s) of A cannot be moved by state feedback: "
+                             f"{format_poles(fixed)} (rank [A − λI, B] < n there).")
+        singular = report.controllability_singular_values
+        raise ValueError(f"(A, B) is numerically uncontrollable: rank C_r = {report.controllable_rank} < n = {n} to "
+                         f"rounding (σ_min/σ_max of the scaled C_r below 1e-9; of C_r itself "
+                         f"{singular[-1] / singular[0]:.1e}): the gains would be astronomically large.")
     alpha = np.real(np.poly(poles))
     Cr = np.hstack([np.linalg.matrix_power(A, k) @ B for k in range(n)])
     if method == "ackermann":
@@ -150,10 +170,10 @@ def prefilter(A, B, C, K):
     Raises
     ------
     ValueError
-        If the shapes do not fit, ``A - B K`` has a pole at the origin, or the
+        If the shapes do not fit, ``A - B K`` has a pole at the origin, the
         static gain ``C (B K - A)^-1 B`` is singular — the plant has a zero at the
         origin (state feedback moves poles, not zeros), so no constant ``V`` makes
-        ``y`` follow a constant ``w``.
+        ``y`` follow a constant ``w`` — or ``A - B K`` is unstable (no steady state).
 
     Examples
     --------
@@ -184,6 +204,9 @@ def prefilter(A, B, C, K):
         raise ValueError("the static gain C (B K - A)^-1 B of the closed loop is zero (singular): the plant has "
                          "a zero at the origin, which state feedback cannot move, so no prefilter V exists. "
                          "Integral action or another output is needed.")
+    if np.max(closed_poles.real) >= 0.0:
+        raise ValueError(f"A - B K is not stable (poles {format_poles(closed_poles)}): the closed loop never reaches "
+                         "a steady state, so there is none for V to make exact. Choose K that stabilizes it first.")
     V = np.linalg.inv(static_gain)
     return float(V[0, 0]) if m == 1 else V
 
