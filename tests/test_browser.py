@@ -330,6 +330,10 @@ POINTER_EXPLORERS = ("import json as _j; from course_lib.widgets.testing import 
                      "'values': {k: v if isinstance(v, str) else float(v) for k, v in e.values.items()}} "
                      "for e in _f() if e.pointer]))")
 
+POINTER_STATE = ("from course_lib.widgets.testing import find_explorers as _f; "
+                 "print([(e.title[:30], e.pointer.grab is not None, e.values, e.frame.banner) "
+                 "for e in _f() if e.pointer])")
+
 # Resolve with the milliseconds from the next pointer move over the plot until it shows new pixels.
 ARM_MOVE = """(plot) => {
     const frame = () => new Promise(resolve => requestAnimationFrame(() => resolve()));
@@ -382,7 +386,10 @@ def test_dragging_on_the_plot_moves_its_sliders_and_redraws(lab_server, browser,
                 page.evaluate(ARM_MOVE, plot.element_handle())
                 page.mouse.move(x - 3 * step, y - 2 * step)
                 elapsed = page.evaluate("() => window.__courseLabsMove")
-                assert elapsed >= 0, f"{notebook}: the plot did not change within 10 s of a pointer move"
+                if elapsed < 0:
+                    state = page.evaluate(KERNEL_PRINT, POINTER_STATE)
+                    pytest.fail(f"{notebook}: the plot did not change within 10 s of pointer move {step} "
+                                f"(at {x - 3 * step:.0f}, {y - 2 * step:.0f} px of the page; {state})")
                 timings.append(elapsed / 1e3)
             page.mouse.up()
             page.wait_for_timeout(300)

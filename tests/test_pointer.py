@@ -138,7 +138,9 @@ class TestDragPoints:
         explorer, ax, _ = pole_placement_explorer()
         explorer.pointer.events = [None, type("Event", (), {"wait": 25})()]
         start = pointer_targets(explorer)[0]
-        drag(explorer, start, np.linspace(start, data_to_pixel(ax, -2.0, 2.0), 8)[1:])
+        drag(explorer, start, np.linspace(start, data_to_pixel(ax, -2.0, 2.0), 8)[1:], release=False)
+        assert explorer.pointer.events[1].wait == 25                    # not while the pointer is held
+        explorer.pointer.handle({"type": "mouseup"})
         assert 20 <= explorer.pointer.events[1].wait <= 200
 
     def test_every_slider_still_works(self):

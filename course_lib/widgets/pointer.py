@@ -326,10 +326,11 @@ class PointerInput:
                     self.explorer.render()
 
     def _release(self) -> None:
-        """End a drag: the view of the panel may follow its data again."""
+        """End a drag: the view of the panel may follow its data again; the browser's wait is adapted."""
         self.grab = None
         self._held_limits = None
         self.explorer.update()
+        self._adapt_wait()
 
     def _drag_to(self, x: float, y: float) -> None:
         import time
@@ -347,10 +348,13 @@ class PointerInput:
             note = f"stopped at the end of the slider range ({labels})"
         self.note.value = self._note_html(note)
         self.move_times.append(time.perf_counter() - start)
-        self._adapt_wait()
 
     def _adapt_wait(self) -> None:
-        """Let the browser send moves no faster than the kernel draws them (the last position always comes)."""
+        """Let the browser send moves no faster than the kernel draws them (the last position always comes).
+
+        Applied when a drag ends: a new wait makes the browser attach new listeners, which is not done
+        while the pointer is held.
+        """
         if not self.events or len(self.move_times) < 5:
             return
         wait = int(np.clip(1.3e3 * float(np.median(self.move_times)), 20, 200))
