@@ -77,23 +77,23 @@ class TestDragPoints:
         start = pointer_targets(explorer)[0]
         goal = data_to_pixel(ax, -1.5, 1.3)
         drag(explorer, start, np.linspace(start, goal, 6)[1:])
-        assert explorer.values["sigma"] == pytest.approx(1.5, rel=1e-6)
-        assert explorer.values["omega"] == pytest.approx(1.3, rel=1e-6)
-        assert explorer.sliders["sigma"].value == pytest.approx(1.5, rel=1e-6)
+        step = explorer.sliders["sigma"].step
+        assert explorer.values["sigma"] == pytest.approx(1.5, abs=step / 2)
+        assert explorer.values["omega"] == pytest.approx(1.3, abs=explorer.sliders["omega"].step / 2)
 
     def test_the_conjugate_drags_the_pair_mirrored(self):
         explorer, ax, _ = pole_placement_explorer()
         lower = data_to_pixel(ax, -1.0, -1.0)                     # the conjugate of the pair
         drag(explorer, lower, [data_to_pixel(ax, -2.0, -0.5)])
-        assert (explorer.values["sigma"], explorer.values["omega"]) == pytest.approx((2.0, 0.5), rel=1e-6)
+        assert (explorer.values["sigma"], explorer.values["omega"]) == pytest.approx((2.0, 0.5), abs=0.02)
         poles = explorer.frame["poles"].poles
-        assert np.sort_complex(poles[:2]) == pytest.approx(np.sort_complex([-2 + 0.5j, -2 - 0.5j]))
+        assert np.sort_complex(poles[:2]) == pytest.approx(np.sort_complex([-2 + 0.5j, -2 - 0.5j]), abs=0.03)
 
     def test_a_real_pole_stays_on_the_real_axis_and_says_why(self):
         explorer, ax, _ = pole_placement_explorer()
         start = data_to_pixel(ax, -3.0, 0.0)
         drag(explorer, start, [data_to_pixel(ax, -2.0, 1.0)], release=False)
-        assert explorer.values["p"] == pytest.approx(2.0, rel=1e-6)
+        assert explorer.values["p"] == pytest.approx(2.0, abs=explorer.sliders["p"].step / 2)
         assert "stays on the real axis" in explorer.pointer.note.value
         assert explorer.frame["poles"].poles[2].imag == 0.0
 
@@ -168,8 +168,10 @@ class TestPickGain:
         # s^3 + 3 s^2 + 2 s + k: the locus crosses at s = j sqrt(2) for k = 6
         explorer, ax = root_locus_explorer()
         drag(explorer, data_to_pixel(ax, 0.0, np.sqrt(2.0)), [])
-        assert explorer.values["k"] == pytest.approx(6.0, rel=0.01)
-        assert explorer.readouts["closed loop"].text == "marginally stable"
+        slider = explorer.sliders["k"]
+        assert explorer.values["k"] == pytest.approx(6.0, rel=slider.base ** slider.step - 1)   # the nearest position
+        poles = explorer.frame["locus"].poles
+        assert abs(np.max(poles.real)) < 0.05
 
     def test_dragging_along_a_branch_moves_the_gain_monotonically(self):
         explorer, ax = root_locus_explorer()
@@ -197,3 +199,12 @@ def test_set_moves_several_sliders_in_one_frame():
     explorer.set(sigma=2.0, omega=0.5, p=1.0)
     assert len(frames) == 1
     assert explorer.frame.values == {"sigma": 2.0, "omega": 0.5, "p": 1.0}
+
+
+def test_a_drag_lands_on_the_slider_positions_so_the_browser_has_nothing_to_snap():
+    explorer, ax, _ = pole_placement_explorer()
+    drag(explorer, pointer_targets(explorer)[0], [data_to_pixel(ax, -1.234567, 1.111111)])
+    for name in ("sigma", "omega"):
+        slider = explorer.sliders[name]
+        positions = (explorer.values[name] - slider.min) / slider.step
+        assert positions == pytest.approx(round(positions), abs=1e-9)

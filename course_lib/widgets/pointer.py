@@ -42,6 +42,35 @@ def data_to_pixel(ax, x: float, y: float) -> tuple[float, float]:
     return float(display[0]), float(ax.figure.bbox.height - display[1])
 
 
+def on_slider_grid(slider, value):
+    """``value`` on the positions of ``slider`` (clamped to its ends), as the browser's slider would put it.
+
+    A value between two positions is moved to the nearest one by the browser, which then sends it back:
+    a second frame for every move of the pointer. Putting it there first saves that frame.
+    """
+    if not hasattr(slider, "min") or isinstance(value, str):
+        return value                                             # buttons: any of their values
+    value = float(value)
+    if hasattr(slider, "base"):                                   # a log slider: positions in the exponent
+        exponent = np.log(max(value, 1e-300)) / np.log(slider.base)
+        steps = np.round((exponent - slider.min) / slider.step)
+        exponent = float(np.clip(slider.min + steps * slider.step, slider.min, slider.max))
+        return float(slider.base ** exponent)
+    steps = np.round((value - slider.min) / slider.step)
+    return float(np.clip(slider.min + steps * slider.step, slider.min, slider.max))
+
+
+def _within(slider, value) -> bool:
+    """Whether ``value`` lies within the ends of ``slider`` (half a position of slack)."""
+    if not hasattr(slider, "min") or isinstance(value, str):
+        return True
+    value = float(value)
+    if hasattr(slider, "base"):
+        low, high, slack = slider.base ** slider.min, slider.base ** slider.max, slider.base ** (0.5 * slider.step)
+        return low / slack <= value <= high * slack
+    return slider.min - 0.5 * slider.step <= value <= slider.max + 0.5 * slider.step
+
+
 def _inside(ax, x: float, y: float) -> bool:
     return bool(ax.bbox.contains(float(x), ax.figure.bbox.height - float(y)))
 
@@ -271,11 +300,11 @@ class PointerInput:
         except ImportError:                       # no pointer, the sliders still work
             self.note.value = self._note_html("")
             return
+        # Every event carries dataX/dataY (image pixels) anyway; an xy coordinate system would make the
+        # browser send the position a second time, as a widget state change on every move.
         self.events = [
-            Event(source=image, watched_events=["mousedown", "mouseup", "mouseleave"],
-                  xy_coordinate_system="data", prevent_default_action=True),
-            Event(source=image, watched_events=["mousemove"], xy_coordinate_system="data",
-                  throttle_or_debounce="throttle", wait=self._wait_ms),
+            Event(source=image, watched_events=["mousedown", "mouseup", "mouseleave"], prevent_default_action=True),
+            Event(source=image, watched_events=["mousemove"], throttle_or_debounce="throttle", wait=self._wait_ms),
         ]
         for event in self.events:
             event.on_dom_event(self.handle)
@@ -337,12 +366,10 @@ class PointerInput:
 
         start = time.perf_counter()
         tool, index = self.grab
-        values, note = tool.drag(index, x, y, self.explorer.values)
-        values = {name: value for name, value in values.items() if name in self.explorer.sliders}
-        wanted = dict(values)
-        self.explorer.set(**values)
-        clamped = [name for name, value in wanted.items()
-                   if abs(float(self.explorer.values[name]) - float(value)) > 1e-9 * max(1.0, abs(float(value)))]
+        wanted, note = tool.drag(index, x, y, self.explorer.values)
+        wanted = {name: value for name, value in wanted.items() if name in self.explorer.sliders}
+        self.explorer.set(**{name: on_slider_grid(self.explorer.sliders[name], value) for name, value in wanted.items()})
+        clamped = [name for name, value in wanted.items() if not _within(self.explorer.sliders[name], value)]
         if clamped and not note:
             labels = ", ".join(self.explorer.params[name].label or name for name in clamped)
             note = f"stopped at the end of the slider range ({labels})"
