@@ -62,7 +62,7 @@ def test_observer_gain_refuses_an_unobservable_pair(C, words):
 
 
 @pytest.mark.parametrize("poles, words", [
-    ([-1.0], "2 closed-loop poles"),
+    ([-1.0], "2 observer poles"),
     ([-1.0 + 1.0j, -2.0], "without its conjugate"),
 ])
 def test_observer_gain_names_wrong_poles(poles, words):
@@ -158,3 +158,59 @@ def test_kalman_helpers_name_wrong_arguments(call, words):
     Ad, _, _, C = discrete_motor()
     with pytest.raises(ValueError, match=words):
         call(Ad, C)
+
+
+@pytest.mark.parametrize("A, C, words", [
+    ([[-2.0, 0.0], [0.0, -1.0]], [[1.0, 1e-9]], "numerically unobservable \\(nearly\\)"),
+    ([[-2.0, 1.0], [0.0, -1.0]], [[1.0, 0.0], [1.0, 0.0]], "outputs are redundant: the rows of C are linearly"),
+    ([[np.nan, 0.0], [0.0, -1.0]], [[1.0, 1.0]], "A holds a non-finite number"),
+    ([[-2.0, 1.0], [0.0, -1.0]], [[1.0, np.inf]], "C holds a non-finite number"),
+])
+def test_observer_gain_names_nearly_unobservable_redundant_and_non_finite_inputs(A, C, words):
+    with pytest.raises(ValueError, match=words):
+        design.observer_gain(A, C, [-5.0, -6.0])
+
+
+def test_observer_gain_speaks_of_observer_poles_and_the_gain_l():
+    with pytest.raises(ValueError, match="2 observer poles") as count:
+        design.observer_gain(motor().A, motor().C, [-1.0])
+    with pytest.raises(ValueError, match="a real gain L") as conjugate:
+        design.observer_gain(motor().A, motor().C, [-1.0 + 1.0j, -2.0])
+    assert "closed-loop" not in str(count.value) and " K " not in str(conjugate.value)
+    with pytest.raises(ValueError, match="2 closed-loop poles"):             # state feedback keeps its words
+        design.place_poles(motor().A, motor().B, [-1.0])
+
+
+def estimator_loop_covariance(Ad, C, L, Q, R, steps=4000):
+    """The error covariance propagated sample by sample from zero: it converges to the steady state."""
+    prior = np.zeros((2, 2))
+    corrector = np.eye(2) - L @ C
+    for _ in range(steps):
+        posterior = corrector @ prior @ corrector.T + L @ R @ L.T
+        prior = Ad @ posterior @ Ad.T + Q
+    return posterior
+
+
+def test_estimator_covariance_of_the_kalman_gain_is_the_riccati_posterior_and_the_smallest():
+    Ad, _, G, C = discrete_motor()
+    Q, R = 1e-6 * G @ G.T, np.array([[0.25]])
+    L, P = design.steady_kalman_gain(Ad, C, Q, R)
+    kalman = design.estimator_covariance(Ad, C, L, Q, R)
+    np.testing.assert_allclose(kalman, P - L @ C @ P, rtol=1e-8, atol=1e-16)
+    for poles in ([-100.0, -4967.8], [-3000.0, -4000.0], [-60.0, -4000.0]):
+        other = design.observer_gain(Ad, C @ Ad, np.exp(np.array(poles) * 1e-4))
+        covariance = design.estimator_covariance(Ad, C, other, Q, R)
+        np.testing.assert_allclose(covariance, estimator_loop_covariance(Ad, C, other, Q, R), rtol=1e-6, atol=1e-16)
+        assert np.min(np.linalg.eigvalsh(covariance - kalman)) >= -1e-12 * np.max(np.abs(kalman))   # P ≥ P_Kalman
+        assert covariance[0, 0] > kalman[0, 0] and covariance[1, 1] > kalman[1, 1]
+
+
+def test_estimator_covariance_of_the_model_alone_and_of_an_unstable_gain():
+    Ad, _, G, C = discrete_motor()
+    Q, R = 1e-6 * G @ G.T, np.array([[0.25]])
+    np.testing.assert_allclose(design.estimator_covariance(Ad, C, np.zeros((2, 1)), Q, R),
+                               scipy.linalg.solve_discrete_lyapunov(Ad, Q), rtol=1e-9, atol=1e-18)
+    with pytest.raises(ValueError, match="unstable"):
+        design.estimator_covariance(Ad, C, [[0.0], [-5.0]], Q, R)
+    with pytest.raises(ValueError, match="L must be 2 x 1"):
+        design.estimator_covariance(Ad, C, [1.0, 2.0, 3.0], Q, R)

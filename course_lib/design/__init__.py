@@ -5,7 +5,8 @@
 - :mod:`.state_feedback` — pole placement (Ackermann, Bass–Gura), the prefilter,
   the quadratic cost of a state-feedback gain
 - :mod:`.observer` — the observer gain by duality, the discrete Kalman filter (its loop,
-  its steady-state gain) and constant-gain estimators on measured data
+  its steady-state gain), constant-gain estimators on measured data and their exact
+  error covariance
 
 A controller takes the control error ``e = r - y`` and returns the plant input
 ``u``; state-feedback and observer gains are matrices that :mod:`course_lib.loops`
@@ -13,9 +14,11 @@ closes around a plant.
 """
 
 from .loop_shaping import MagnitudeOptimumPI, magnitude_optimum_pi
-from .observer import KalmanRun, kalman_filter, observer_gain, run_estimator, steady_kalman_gain
+from .observer import (KalmanRun, estimator_covariance, kalman_filter, observer_gain, run_estimator,
+                       steady_kalman_gain)
 from .pid import pid
 from .state_feedback import bass_gura_toeplitz, place_poles, prefilter, quadratic_cost
 
 __all__ = ["pid", "MagnitudeOptimumPI", "magnitude_optimum_pi", "place_poles", "prefilter", "quadratic_cost",
-           "bass_gura_toeplitz", "observer_gain", "steady_kalman_gain", "kalman_filter", "KalmanRun", "run_estimator"]
+           "bass_gura_toeplitz", "observer_gain", "steady_kalman_gain", "kalman_filter", "KalmanRun", "run_estimator",
+           "estimator_covariance"]

@@ -10,7 +10,9 @@ The Kalman filter of the slides works in discrete time,
 ``v`` and ``R`` of ``w``), as a predictor–corrector loop; :func:`kalman_filter`
 is that loop, :func:`steady_kalman_gain` the gain it converges to (from the
 discrete Riccati equation) and :func:`run_estimator` the same corrector with a
-constant gain — a steady-state Kalman filter or a discrete Luenberger observer.
+constant gain — a steady-state Kalman filter or a discrete Luenberger observer;
+:func:`estimator_covariance` is the exact steady-state error covariance of such an
+estimator (a discrete Lyapunov equation), to compare gains without sampling noise.
 """
 
 from __future__ import annotations
@@ -24,7 +26,8 @@ import scipy.linalg
 from ..analysis import rank_report
 from .state_feedback import _desired_poles, place_poles
 
-__all__ = ["observer_gain", "steady_kalman_gain", "kalman_filter", "KalmanRun", "run_estimator"]
+__all__ = ["observer_gain", "steady_kalman_gain", "kalman_filter", "KalmanRun", "run_estimator",
+           "estimator_covariance"]
 
 
 def _pair(A, C) -> tuple[np.ndarray, np.ndarray]:
@@ -35,6 +38,9 @@ def _pair(A, C) -> tuple[np.ndarray, np.ndarray]:
     C = np.asarray(C, dtype=float)
     if C.size == 0 or C.size % n or C.ndim > 2:
         raise ValueError(f"C must have one column per state ({n}), got shape {C.shape}.")
+    for name, matrix in (("A", A), ("C", C)):
+        if not np.all(np.isfinite(matrix)):
+            raise ValueError(f"{name} holds a non-finite number (nan or inf): {matrix.tolist()}.")
     return A, C.reshape(-1, n)
 
 
@@ -65,8 +71,10 @@ def observer_gain(A, C, poles, method: str = "ackermann") -> np.ndarray:
     ------
     ValueError
         For an unobservable pair ``(A, C)`` (the message names the rank of the
-        observability matrix), a wrong number of poles, a complex pole without its
-        conjugate or shapes that do not fit.
+        observability matrix, and says "nearly" when the pair is observable in exact
+        arithmetic but not numerically), outputs that repeat each other (rows of ``C``
+        linearly dependent), a wrong number of poles, a complex pole without its
+        conjugate, non-finite entries or shapes that do not fit.
 
     Examples
     --------
@@ -79,12 +87,23 @@ def observer_gain(A, C, poles, method: str = "ackermann") -> np.ndarray:
     """
     A, C = _pair(A, C)
     n, p = A.shape[0], C.shape[0]
-    poles = _desired_poles(poles, n)
+    poles = _desired_poles(poles, n, kind="observer", gain="L")
     report = rank_report(A, np.zeros((n, 1)), C)
     if not report.observable:
+        hidden = n - report.observable_rank
+        if np.linalg.matrix_rank(control.obsv(A, C)) == n:       # full rank only at machine precision
+            raise ValueError(f"(A, C) is numerically unobservable (nearly): rank O_b = {report.observable_rank} < "
+                             f"n = {n} at a relative tolerance of 1e-9, although no singular value is exactly zero. "
+                             f"{hidden} mode(s) barely show in the output: an observer gain L moving them would be "
+                             "enormous and its estimate dominated by rounding and noise.")
         raise ValueError(f"(A, C) is not observable: rank O_b = {report.observable_rank} < n = {n}, so "
-                         f"{n - report.observable_rank} eigenvalue(s) of A cannot be moved by any observer gain L "
+                         f"{hidden} eigenvalue(s) of A cannot be moved by any observer gain L "
                          "(the output does not show those modes).")
+    output_rank = np.linalg.matrix_rank(C)
+    if output_rank < p:
+        raise ValueError(f"the {p} outputs are redundant: the rows of C are linearly dependent (rank C = "
+                         f"{output_rank} < p = {p}), so some output repeats what the others measure. Keep "
+                         f"{output_rank} independent row(s) of C.")
     if p == 1:
         return place_poles(A.T, C.T, poles, method=method).T
     return np.asarray(control.place(A.T, C.T, poles), dtype=float).T
@@ -271,3 +290,51 @@ def run_estimator(A, B, C, L, y, u=None, x0=None) -> np.ndarray:
         prior[k] = x
         x = transition @ x + drive[k]
     return prior @ corrector.T + (L @ y).T
+
+
+def estimator_covariance(A, C, L, Q, R) -> np.ndarray:
+    """Steady-state covariance of the error of a constant-gain estimator (:func:`run_estimator`).
+
+    For ``x_(k+1) = A x_k + B u_k + v_k``, ``y_k = C x_k + w_k`` the a-priori error
+    ``e_(k|k-1) = x_k - x_hat_(k|k-1)`` obeys ``e_(k+1|k) = A (I - L C) e_(k|k-1) - A L w_k + v_k``;
+    its covariance ``P_-`` solves the discrete Lyapunov equation
+    ``P_- = F P_- F^T + A L R L^T A^T + Q`` with ``F = A (I - L C)``, and the error of the
+    estimate ``x_hat_k`` has ``P = (I - L C) P_- (I - L C)^T + L R L^T``. With the Kalman gain
+    this is the a-posteriori covariance of :func:`steady_kalman_gain`'s ``P``; with any other
+    gain it is larger (in the sense of matrices): the Kalman gain is the best constant gain.
+
+    Parameters
+    ----------
+    A, C : array_like
+        Discrete-time system and output matrices (``n x n``, ``p x n``).
+    L : array_like
+        The estimator's gain, ``n x p`` (a Luenberger gain, a Kalman gain, zeros for the model alone).
+    Q, R : array_like
+        Covariances of the process noise ``v_k`` and the measurement noise ``w_k``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``E{(x_k - x_hat_k)(x_k - x_hat_k)^T}`` once the start is forgotten, ``n x n``.
+
+    Raises
+    ------
+    ValueError
+        If the error dynamics ``A (I - L C)`` are not stable (no steady state), or for
+        arguments that do not fit.
+    """
+    A, C = _pair(A, C)
+    n, p = A.shape[0], C.shape[0]
+    Q, R = _covariance("Q", Q, n), _covariance("R", R, p)
+    L = np.asarray(L, dtype=float)
+    if L.size != n * p:
+        raise ValueError(f"L must be {n} x {p} (one row per state, one column per output), got shape {L.shape}.")
+    L = L.reshape(n, p)
+    corrector = np.eye(n) - L @ C
+    transition = A @ corrector
+    radius = float(np.max(np.abs(np.linalg.eigvals(transition))))
+    if radius >= 1.0:
+        raise ValueError(f"the error dynamics A (I - L C) are unstable (spectral radius {radius:.4g} >= 1): the "
+                         "error grows and has no steady-state covariance.")
+    prior = scipy.linalg.solve_discrete_lyapunov(transition, A @ L @ R @ L.T @ A.T + Q)
+    return corrector @ prior @ corrector.T + L @ R @ L.T

@@ -31,10 +31,14 @@ def _plant(A, B) -> tuple[np.ndarray, np.ndarray]:
     return A, B.reshape(n, -1)
 
 
-def _desired_poles(poles, n: int) -> np.ndarray:
+def _desired_poles(poles, n: int, *, kind: str = "closed-loop", gain: str = "K") -> np.ndarray:
+    """The desired poles as a complex array, checked: ``n`` finite ones, complex ones in pairs.
+
+    ``kind`` and ``gain`` name the poles and the gain in the messages ("observer", "L").
+    """
     poles = np.atleast_1d(np.asarray(poles, dtype=complex)).ravel()
     if poles.size != n:
-        raise ValueError(f"the system has {n} states, so {n} closed-loop poles are needed; got {poles.size} "
+        raise ValueError(f"the system has {n} states, so {n} {kind} poles are needed; got {poles.size} "
                          f"({format_poles(poles)}).")
     if not np.all(np.isfinite(poles)):
         raise ValueError(f"the desired poles must be finite numbers, got {poles}.")
@@ -42,7 +46,7 @@ def _desired_poles(poles, n: int) -> np.ndarray:
     unmatched = [p for p in poles
                  if abs(p.imag) > 1e-9 * scale and not np.any(np.abs(poles - np.conj(p)) <= 1e-9 * scale)]
     if unmatched:
-        raise ValueError(f"the pole {format_poles(unmatched[:1])} comes without its conjugate: a real gain K gives "
+        raise ValueError(f"the pole {format_poles(unmatched[:1])} comes without its conjugate: a real gain {gain} gives "
                          "a real characteristic polynomial, whose complex roots come in pairs a ± bj.")
     return poles
 
