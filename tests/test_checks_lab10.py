@@ -1,5 +1,7 @@
 """Lab 10's checks: every correct route passes, the usual mistakes fail with a hint that names them."""
 
+import warnings
+
 import control
 import numpy as np
 import pytest
@@ -12,6 +14,7 @@ MOTOR = lab10.TASK.motor()
 A, B, C = MOTOR.A, MOTOR.B, MOTOR.C
 FAST, SLOW = lab10.TASK.eigenvalues()
 LAMBDA = -FAST
+GOOD_GAIN = design.observer_gain(A, C, [-0.9 * LAMBDA, -0.6 * LAMBDA])
 
 
 def test_the_task_finds_the_current_eigenvalue():
@@ -24,9 +27,15 @@ def test_the_task_finds_the_current_eigenvalue():
     (-LAMBDA, control.place(A.T, C.T, [-LAMBDA, -0.5 * LAMBDA]).T),                     # the ends, the sign of -λ_I
     (4968.0, design.observer_gain(A, C, [-0.7 * LAMBDA, -0.7 * LAMBDA]).ravel().tolist()),   # a double pole, a list
     (LAMBDA, design.observer_gain(A, C, [-0.8 * LAMBDA, -0.55 * LAMBDA]).T),               # a row
+    (4968.0, control.place(A.T, C.T, [-4968.0, -2484.0]).T),                 # the ends from λ_I rounded to 4968
+    (4967.8, control.place(A.T, C.T, [-4967.8, -2483.9]).T),
+    (complex(LAMBDA, 0.0), GOOD_GAIN),                                        # a Python complex, imaginary part 0
+    (np.linalg.eigvals(A).astype(complex)[np.argmin(np.linalg.eigvals(A).real)], GOOD_GAIN.astype(complex)),
 ])
 def test_task1_accepts_any_gain_with_poles_in_the_range(lambda_I, L, capsys):
-    lab10.task1(lambda_I, L)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")                # a complex answer passes quietly, without a ComplexWarning
+        lab10.task1(lambda_I, L)
     assert capsys.readouterr().out.startswith("✅")
 
 
@@ -43,6 +52,12 @@ GOOD = design.observer_gain(A, C, [-0.9 * LAMBDA, -0.6 * LAMBDA])
     (LAMBDA, -design.observer_gain(A, C, [-0.9 * LAMBDA, -0.6 * LAMBDA]), "mind the sign"),
     (LAMBDA, design.observer_gain(A, C, [-0.9 * LAMBDA, -0.6 * LAMBDA])[::-1].copy()[::-1][::-1], "exchanged"),
     (LAMBDA, design.observer_gain(A, C, [-0.7 * LAMBDA + 500j, -0.7 * LAMBDA - 500j]), "complex"),
+    (LAMBDA, design.place_poles(A, B[:, :1], [-0.9 * LAMBDA, -0.6 * LAMBDA]), "state-feedback gain K of \\(A, B\\)"),
+    (LAMBDA, control.place(A, C.T, [-0.9 * LAMBDA, -0.6 * LAMBDA]).T, "placed on \\(A, Cᵀ\\)"),
+    (LAMBDA, control.place(A.T, C.T, [0.9 * LAMBDA, 0.6 * LAMBDA]).T, "right half plane, at \\+λ"),
+    (LAMBDA, control.place(A.T, C.T, [-0.9 * LAMBDA, 100.0]).T, "at least one is in the right half plane"),
+    (LAMBDA, control.place(A.T, C.T, [-2.0 * LAMBDA, -0.6 * LAMBDA]).T, "-2980.7, -9935.6"),  # poles to 5 digits
+    (complex(LAMBDA, 300.0), GOOD, "complex numbers"),
     (LAMBDA, np.ones((2, 2)), "2 gains"),
     (LAMBDA, "L", "2 x 1 array"),
 ])
@@ -101,6 +116,9 @@ def test_task2_accepts_any_simulation_route(route, capsys):
     (lambda L, x0, xh, M: run_with_sim(L, x0, xh, M, input_to_observer=False), "needs B u"),
     (lambda L, x0, xh, M: run_with_sim(L, x0, xh, M, sign=-1.0), "sign of the correction"),
     (lambda L, x0, xh, M: tuple(part[::-1] for part in run_with_sim(L, x0, xh, M)), "order"),
+    (lambda L, x0, xh, M: run_with_sim(L, x0, xh, M)[::-1], "returns \\(x_hat, x\\)"),
+    (lambda L, x0, xh, M: (run_with_sim(L, x0, xh, M)[0], run_with_sim(L, x0, xh, M)[1][::-1]), "order \\(ω̂, î\\)"),
+    (lambda L, x0, xh, M: run_with_sim(L, xh, x0, M), "exchanged"),
     (lambda L, x0, xh, M: run_with_sim(L, x0, xh, -M), "true states"),
     (lambda L, x0, xh, M: run_with_sim(GOOD, x0, xh, M), "use the L passed in"),
     (lambda L, x0, xh, M: run_with_sim(L, x0, xh, M)[0], "two arrays"),

@@ -65,11 +65,30 @@ class ObserverTask:
 TASK = ObserverTask()
 
 
+def _real_array(name: str, value) -> np.ndarray:
+    """``value`` as a float array; a complex one (np.linalg.eig's) is accepted when its imaginary parts vanish."""
+    array = np.asarray(value)
+    if np.iscomplexobj(array):
+        if np.any(np.abs(array.imag) > 1e-9 * np.maximum(1.0, np.abs(array.real))):
+            raise CheckFailed(f"{name} holds complex numbers ({np.round(array, 4).tolist()}); it should be real: "
+                              "take the real part of a real eigenvalue.")
+        array = array.real
+    return np.asarray(array, dtype=float)
+
+
+def _real_number(name: str, value) -> float:
+    try:
+        value = _real_array(name, value)
+    except (TypeError, ValueError):
+        pass                                     # not numbers at all: as_number names it
+    return as_number(name, value)
+
+
 def _gain(L) -> np.ndarray:
     if isinstance(L, (str, bytes)) or L is None:
         raise CheckFailed(f"L should be a 2 x 1 array of observer gains (one per state i, ω), got {type(L).__name__}.")
     try:
-        gain = np.asarray(L, dtype=float)
+        gain = _real_array("L", L)
     except (TypeError, ValueError):
         raise CheckFailed("L should be a 2 x 1 array of numbers (one gain per state i, ω).") from None
     if gain.size != 2:
@@ -84,10 +103,14 @@ def _observer_poles(A, L, C) -> np.ndarray:
     return np.linalg.eigvals(A - L @ C)
 
 
+RANGE_TOLERANCE = 1e-3      # relative: λ_I rounded to 4968 or a pole at -2483.9 still counts as in range
+
+
 def _in_range(poles, low: float, high: float) -> bool:
     scale = abs(low)
-    return bool(np.all(np.abs(poles.imag) <= 1e-3 * scale)
-                and np.all(poles.real >= low * (1 + 1e-6)) and np.all(poles.real <= high * (1 - 1e-6)))
+    return bool(np.all(np.abs(poles.imag) <= RANGE_TOLERANCE * scale)
+                and np.all(poles.real >= low * (1 + RANGE_TOLERANCE))
+                and np.all(poles.real <= high * (1 - RANGE_TOLERANCE)))
 
 
 def task1(lambda_I, L) -> None:
@@ -96,21 +119,29 @@ def task1(lambda_I, L) -> None:
         plant = TASK.motor()
         A, C = plant.A, plant.C
         fast, slow = TASK.eigenvalues()
-        value = abs(as_number("lambda_I", lambda_I))
+        value = abs(_real_number("lambda_I", lambda_I))
         check.require(not np.isclose(value, abs(slow), rtol=1e-2),
-                      f"λ_I = {value:.4g} 1/s is the eigenvalue of the speed (the slow, mechanical mode): the "
+                      f"λ_I = {value:.5g} 1/s is the eigenvalue of the speed (the slow, mechanical mode): the "
                       "current's is the other one, the mode whose eigenvector points mostly along i.")
         check.require(np.isclose(value, abs(fast), rtol=2e-3),
-                      f"λ_I = {value:.4g} 1/s is not an eigenvalue of the motor's A: compute "
+                      f"λ_I = {value:.5g} 1/s is not an eigenvalue of the motor's A: compute "
                       "np.linalg.eigvals(A) with the task's R, L, Ψ, B, J and take the current's.")
         gain = _gain(L)
         poles = _observer_poles(A, gain, C)
         low, high = TASK.pole_range()
         if _in_range(poles, low, high):
-            check.passed(f"λ_I = {value:.4g} 1/s; the observer poles {analysis.format_poles(poles)} lie in "
+            check.passed(f"λ_I = {value:.5g} 1/s; the observer poles {analysis.format_poles(poles)} lie in "
                          "[−λ_I, −0.5 λ_I]")
             return
-        shown = analysis.format_poles(poles)
+        shown = analysis.format_poles(poles, 5)
+        B = plant.B[:, :1]
+        check.require(not _in_range(np.linalg.eigvals(A - B @ gain.reshape(1, 2)), low, high),
+                      f"the observer poles are {shown}: L seems to be a state-feedback gain K of (A, B), whose "
+                      "eigenvalues of A − B K are in the range. The observer's gain places the eigenvalues of "
+                      "A − L C: a pole placement on the dual pair (Aᵀ, Cᵀ), then L = Kᵀ.")
+        check.require(not _in_range(np.linalg.eigvals(A - C.T @ gain.T), low, high),
+                      f"the observer poles are {shown}: L seems placed on (A, Cᵀ). The dual pair is (Aᵀ, Cᵀ), with "
+                      "A transposed too: (A − L C)ᵀ = Aᵀ − Cᵀ Lᵀ.")
         check.require(not _in_range(_observer_poles(A, gain[::-1], C), low, high),
                       f"with this L the observer poles are {shown}; with its two entries exchanged they would be in "
                       "the range: the states are ordered (i, ω), so L = (l_i, l_ω)ᵀ.")
@@ -123,10 +154,16 @@ def task1(lambda_I, L) -> None:
         check.require(not _in_range(poles, slow, 0.5 * slow),
                       f"the observer poles {shown} lie near the speed's eigenvalue: the range is set by the "
                       "current's eigenvalue, the fast electrical one.")
-        check.require(np.all(np.abs(poles.imag) <= 1e-3 * abs(low)),
+        check.require(not (np.max(poles.real) > 0 and _in_range(-poles.conj(), low, high)),
+                      f"the observer poles {shown} are in the right half plane, at +λ: the error e' = (A − L C) e "
+                      "would grow. The range [−λ_I, −0.5 λ_I] is on the left, at negative real parts.")
+        check.require(np.max(poles.real) < 0,
+                      f"the observer poles {shown}: at least one is in the right half plane, so the estimation "
+                      "error grows. Place both in [−λ_I, −0.5 λ_I].")
+        check.require(np.all(np.abs(poles.imag) <= RANGE_TOLERANCE * abs(low)),
                       f"the observer poles {shown} are complex: the range [−λ_I, −0.5 λ_I] is on the real axis.")
-        side = "slower than −0.5 λ_I (right of the range)" if np.max(poles.real) > high else \
-            "faster than −λ_I (left of the range)"
+        too_slow = np.max(poles.real) > high * (1 - RANGE_TOLERANCE)
+        side = "slower than −0.5 λ_I (right of the range)" if too_slow else "faster than −λ_I (left of the range)"
         raise CheckFailed(f"the observer poles (eigenvalues of A − L C) are {shown}: at least one is {side}. "
                           "Place both in [−λ_I, −0.5 λ_I].")
 
@@ -214,6 +251,13 @@ def _compare(check: Check, gain, x0, x_hat0, load, given, t) -> None:
     if _matches(given, expected):
         return
     case = f"for x0 = {list(x0)}, x_hat0 = {list(x_hat0)}, M_L = {load:g} N m"
+    check.require(not _matches(given[[2, 3, 0, 1]], expected),
+                  f"observer_run returns (x_hat, x) {case}: return the true states first, (x, x_hat).")
+    check.require(not _matches(given[[0, 1, 3, 2]], expected),
+                  f"the estimates {case} come out in the order (ω̂, î): return them as (î, ω̂), like the states.")
+    check.require(tuple(x0) == tuple(x_hat0) or not _matches(given, _reference(gain, x_hat0, x0, load)),
+                  f"{case} the plant starts at x_hat0 and the observer at x0: the two initial values are "
+                  "exchanged (the arguments are L, x0, x_hat0, M_L).")
     check.require(_close(given[:2], expected[:2]) or not _close(given[[1, 0]], expected[:2]),
                   f"the true states {case} come out in the order (ω, i): return them as (i, ω).")
     check.require(np.all(np.isfinite(given[2:])) and np.max(np.abs(given[2:])) < 1e3 * np.max(np.abs(expected[2:])),
