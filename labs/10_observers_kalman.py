@@ -71,6 +71,12 @@ print(f"eigenvalues of A: {analysis.format_poles(np.linalg.eigvals(A))} 1/s")
 # state to the controller, at the price of adding its own poles to the loop — and the fewer outputs are
 # measured, the more it has to reconstruct.
 #
+# Luenberger's remark that the observer's complexity *decreases* as more outputs are available is about the
+# **reduced-order observer**: $p$ independent measured outputs already give $p$ combinations of the states,
+# so an observer of order $n - p$ reconstructs the rest (for the motor with $\omega$ measured, a first-order
+# observer of $i$). This lab builds the full-order observer, of order $n$: simpler to design with the tools
+# of lecture vii, and it estimates the measured states too, which smooths their noise.
+#
 # ## 2 The asymptotic observation principle
 #
 # Look for an observer of the form $\dot{\hat{\mathbf x}} = F\hat{\mathbf x} + \mathbf g u + L y$, and require
@@ -201,7 +207,9 @@ except ValueError as error_message:
 #
 # **The procedure** on the DC motor: (1) check controllability and observability; (2) design $K$ as if the
 # state were measured — here the closed-loop poles $-300$, $-400$ and the prefilter $V$ for the speed;
-# (3) put the observer poles "far" left of them — here five times faster, $-1500$, $-2000$; (4) design $L$.
+# (3) put the observer poles "far" left of them, and left of the plant's own fast mode ($-4968$ 1/s) too —
+# here twenty times those of $A - BK$, $-6000$, $-8000$ (why not as far as possible, the next cell shows);
+# (4) design $L$.
 
 # %%
 report = analysis.rank_report(A, B, C)
@@ -209,7 +217,7 @@ print(f"(1) controllable: {report.controllable} (rank C_r = {report.controllable
       f"observable: {report.observable} (rank O_b = {report.observable_rank})")
 K = design.place_poles(A, B, [-300.0, -400.0])
 V = design.prefilter(A, B, C, K)
-L = design.observer_gain(A, C, [-1500.0, -2000.0])
+L = design.observer_gain(A, C, [-6000.0, -8000.0])
 print("(2) K =", shown(K.ravel()), f" V = {V:.4g}   (4) L =", shown(L.ravel()))
 overall = np.block([[A - B @ K, B @ K], [np.zeros((2, 2)), A - L @ C]])
 with_observer = loops.observer_loop(motor, K, L, V, control_input="u", disturbance_input="M_L")
@@ -226,25 +234,28 @@ print(f"the same transfer function w → y with and without the observer: "
 # — and how much of the measurement noise reaches the control input through $L$. The motor's speed loop
 # (reference 10 rad/s), the observer started at $\hat{\mathbf x}_0 = 0$ while the motor turns at 5 rad/s,
 # the speed measured with noise of standard deviation 0.2 rad/s (drawn once, seed 10), observer poles 1, 20
-# and 200 times those of $A - BK$. The table gives what the wrong start costs (the largest deviation of
-# $\omega$ from the loop started with the right estimate) and what the noise costs (the spread of $u$):
+# and 200 times those of $A - BK$. The table gives what the wrong start costs (the largest current error
+# $|e_i|$, and the largest deviation of $\omega$ from the loop started with the right estimate) and what the
+# noise costs (the spread of $u$):
 
 # %%
 t_speed = sim.time_grid(0.06, 1201)
 noise = 0.2 * np.random.default_rng(10).normal(size=t_speed.size)
 fig, (ax_y, ax_u) = plt.subplots(1, 2, figsize=(10.0, 3.3))
-print(f"{'observer poles':>20s} {'|L|':>9s} {'wrong start: max |Δω| in rad/s':>32s} {'noise: std of u in V':>21s}")
+print(f"{'observer poles':>20s} {'|L|':>9s} {'wrong start: max |e_i| in A':>28s} {'max |Δω| in rad/s':>18s} "
+      f"{'noise: std of u in V':>21s}")
 for factor, style in ((1.0, ":"), (20.0, "-"), (200.0, "--")):
     L_factor = design.observer_gain(A, C, factor * np.array([-300.0, -400.0]))
     loop = loops.observer_loop(motor, K, L_factor, V, control_input="u", disturbance_input="M_L")
     response = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 0.0], r=10.0, n=noise)
-    wrong_start = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 0.0], r=10.0).omega
     right_start = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 5.0], r=10.0).omega
     noisy_only = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 5.0], r=10.0, n=noise).u
     ax_y.plot(t_speed * 1e3, response.omega, style, label=f"{factor:g} × (A − B K)")
     ax_u.plot(t_speed * 1e3, response.u, style, linewidth=1.0, label=f"{factor:g} ×")
+    wrong_start = loop.simulate(t_speed, x0=[0.0, 5.0, 0.0, 0.0], r=10.0)
     print(f"{analysis.format_poles(np.linalg.eigvals(A - L_factor @ C)):>20s} {np.linalg.norm(L_factor):9.3g} "
-          f"{np.max(np.abs(wrong_start - right_start)):32.3g} {np.std(noisy_only[600:]):21.3g}")
+          f"{np.max(np.abs(wrong_start.i - wrong_start.i_hat)):28.3g} "
+          f"{np.max(np.abs(wrong_start.omega - right_start)):18.3g} {np.std(noisy_only[600:]):21.3g}")
 plots.time_axes(ax_y, "speed ω", "rad/s", "true speed (clipped at ±40)", xlabel="time t in ms")
 ax_y.set_ylim(-40.0, 40.0)
 plots.time_axes(ax_u, "voltage u", "V", "control input (clipped at ±40)", xlabel="time t in ms")
@@ -256,28 +267,40 @@ plt.show()
 # As slow as the loop (1×), the wrong estimate stays in the loop and throws the speed far off — and for
 # this motor a slow observer even needs a *large* $L$: it has to slow down the fast electrical mode
 # ($-4968$ 1/s), which takes gain just as speeding up does. A few times faster than the plant (20×:
-# $-6000$, $-8000$) the start is forgotten within a millisecond at a small $L$; far faster (200×) the gain
-# grows by orders of magnitude and passes the measurement noise to the voltage. "Far left" means a few
-# times faster than $A - BK$ — and than the plant's own modes — not as fast as possible.
+# $-6000$, $-8000$) the start is forgotten within a millisecond at a small $L$, the current's error never
+# exceeding 1 A. Far faster (200×) the gain grows more than 500-fold, and two things go wrong.
+# The measurement noise passes through $L$ to the voltage. And the error **peaks**: the correction
+# $L(y - \hat y)$ multiplies the initial speed error of 5 rad/s by $l_i \approx 5\cdot 10^6$, so $\hat i$
+# jumps by tens of amperes within 0.05 ms before the error decays; $u = -K\hat{\mathbf x}$ passes that
+# spike to the motor as a voltage pulse, which throws the speed about 14 times farther off (19.5 rad/s)
+# than at 20× (1.39 rad/s). The faster the observer, the higher this transient peak — *peaking*. "Far
+# left" means a few times faster than $A - BK$ — and than the plant's own modes — not as fast as possible.
 #
 # ## 6 Explore: the observer's poles and the initial error
 #
 # The motor with its observer beside it ($u = 1$ V) or the speed loop on the estimate. The observer poles
-# are a factor times the plant's eigenvalues; the initial estimation error and the noise on the measured
-# speed are yours. The pole map shows the observer's poles (coloured) beside the plant's, or those of
-# $A - BK$ in the loop (grey). The noise sequence is drawn once.
+# are a factor times the poles of $A - BK$ of section 5 ($-300$, $-400$); the hands-on range
+# $[-\lambda_I, -0.5\lambda_I]$ of section 9 is reached between about 8.3 and 12.4. The initial estimation
+# error and the noise on the measured speed are yours. The pole map shows the observer's poles (coloured)
+# and, grey, those of $A - BK$ and of the plant. The noise sequence is drawn once.
 
 # %% tags=["nbval-ignore-output"]
 t_explore = sim.time_grid(0.05, 1001)
 unit_noise = np.random.default_rng(10).normal(size=t_explore.size)
 plant_poles = np.linalg.eigvals(A)
-feedback_poles = np.linalg.eigvals(A - B @ K)
+feedback_poles = np.sort(np.linalg.eigvals(A - B @ K).real)     # −400, −300: the factor multiplies these
 zero_gain = np.zeros((1, 2))
+windows = {"current": (-1.5, 2.0), "speed": (-25.0, 40.0), "error": (-1.5, 1.5)}
+hands_on_range = lab10.TASK.pole_range()
+
+
+def leaves(signal, window) -> bool:
+    return bool(np.min(signal) < window[0] or np.max(signal) > window[1])
 
 
 def observer_frame(factor, error_current, error_speed, noise_level, setting):
     in_loop = setting == "loop"
-    L_frame = design.observer_gain(A, C, factor * plant_poles)
+    L_frame = design.observer_gain(A, C, factor * feedback_poles)
     loop = loops.observer_loop(motor, K if in_loop else zero_gain, L_frame, V if in_loop else 1.0,
                                control_input="u", disturbance_input="M_L")
     start = [0.0, 0.0, -error_current, -error_speed]            # x_hat(0) = x(0) - e(0)
@@ -285,24 +308,42 @@ def observer_frame(factor, error_current, error_speed, noise_level, setting):
     e_i = response.i - response.i_hat
     observer_poles = np.linalg.eigvals(A - L_frame @ C)
     later = t_explore >= 0.025
+    if abs(factor - 1.0) <= 0.02:
+        speed = "as fast as A − BK"
+    else:
+        speed = f"poles {factor:.3g} × those of A − BK: " + ("slower" if factor < 1 else "faster") + " than the loop"
+    late_spread = float(np.std(e_i[later]))
+    low, high = hands_on_range
+    in_range = bool(np.all((observer_poles.real >= low * 1.001) & (observer_poles.real <= high * 0.999)))
+    if in_loop and leaves(response.omega, windows["speed"]):
+        banner = f"loop thrown off: |ω| up to {np.max(np.abs(response.omega)):.3g} rad/s"
+    elif in_loop and leaves(response.i, windows["current"]):
+        banner = f"loop thrown off: |i| up to {np.max(np.abs(response.i)):.3g} A"
+    elif leaves(response.i_hat, windows["current"]) or leaves(response.omega_hat, windows["speed"]) \
+            or leaves(e_i, windows["error"]):
+        banner = f"estimate off the plot: |e_i| peaks at {np.max(np.abs(e_i)):.3g} A"
+    else:
+        banner = "observer slower than the loop" if factor < 0.98 else ""
     return widgets.Frame(
         {"current": widgets.TimeData(t_explore[::2], {"i": response.i[::2], "i_hat": response.i_hat[::2]},
-                                     window=(-1.5, 2.0)),
+                                     window=windows["current"]),
          "speed": widgets.TimeData(t_explore[::2], {"omega": response.omega[::2],
-                                                    "omega_hat": response.omega_hat[::2]}, window=(-25.0, 40.0)),
-         "error": widgets.TimeData(t_explore[::2], {"e_i": e_i[::2]}, window=(-1.5, 1.5)),
-         "poles": widgets.PoleZeroData(observer_poles, reference=feedback_poles if in_loop else plant_poles)},
+                                                    "omega_hat": response.omega_hat[::2]}, window=windows["speed"]),
+         "error": widgets.TimeData(t_explore[::2], {"e_i": e_i[::2]}, window=windows["error"]),
+         "poles": widgets.PoleZeroData(observer_poles, reference=np.r_[feedback_poles, plant_poles])},
         {"observer poles": analysis.format_poles(observer_poles),
          "L": f"({L_frame[0, 0]:.3g}, {L_frame[1, 0]:.3g})",
          "|e_i| at 1 ms": widgets.fmt(abs(e_i[20]), "A"),
-         "std of e_i, t ≥ 25 ms": widgets.fmt(np.std(e_i[later]), "A"),
-         "observer": "slower than the plant" if factor < 1 else "faster than the plant"},
-        banner="observer slower than the plant: the estimate lags" if factor < 1 else "")
+         "largest |e_i|": widgets.fmt(np.max(np.abs(e_i)), "A"),
+         "std of e_i, t ≥ 25 ms": widgets.fmt(late_spread if late_spread > 1e-9 else 0.0, "A"),   # not solver noise
+         "observer": speed,
+         "in [−λ_I, −0.5 λ_I]": "yes" if in_range else "no"},
+        banner=banner)
 
 
 widgets.Explorer(
     observer_frame,
-    {"factor": widgets.Param(0.2, 20.0, 3.0, scale="log", label="observer poles × plant's"),
+    {"factor": widgets.Param(0.5, 50.0, 12.0, scale="log", label="observer poles × those of A − BK"),
      "error_current": widgets.Param(-1.0, 1.0, 0.5, label="initial error e_i(0)", unit="A"),
      "error_speed": widgets.Param(-20.0, 20.0, 10.0, label="initial error e_ω(0)", unit="rad/s"),
      "noise_level": widgets.Param(0.0, 1.0, 0.0, label="noise on ω (std)", unit="rad/s"),
@@ -314,22 +355,28 @@ widgets.Explorer(
                         legend="inside")],
      [widgets.TimePanel([widgets.Curve("omega", "true ω"), widgets.Curve("omega_hat", "estimate ω̂", "--")],
                         "speed ω", "rad/s", key="speed", legend="inside"),
-      observer_map := widgets.PoleZeroPanel(title="observer poles (×), plant or A − BK (grey)",
-                                            reference_label="plant")]],
+      observer_map := widgets.PoleZeroPanel(title="observer poles (×); grey: A − BK and the plant",
+                                            reference_label="A − BK, plant")]],
     title="Luenberger observer of the DC motor", figsize=(9.6, 6.0),
     pointer=[widgets.DragPoints(observer_map, [
-        widgets.Handle(f"observer pole {k + 1}", lambda values, k=k: values["factor"] * plant_poles[k].real,
-                       lambda s, values, k=k: {"factor": s.real / plant_poles[k].real}, real=True)
+        widgets.Handle(f"observer pole {k + 1}", lambda values, k=k: values["factor"] * feedback_poles[k],
+                       lambda s, values, k=k: {"factor": s.real / feedback_poles[k]}, real=True)
         for k in range(2)])],
-    pointer_hint="Drag an observer pole × along the real axis: the factor follows (or use the slider).")
+    pointer_hint="Drag an observer pole × along the real axis: the factor on the poles of A − BK follows "
+                 "(or use the slider).")
 
 # %% [markdown]
 # Drag an observer pole on the pole map: both move together, since the factor scales them both.
 #
-# At a factor of 1 the gain is zero: the observer is the model alone, blind to the measurement. Drag the
-# factor below 1: the observer is then slower than the plant itself and the error outlives the
-# transient. Above about 5 the error is gone within a millisecond — until you add noise: then the
-# current's estimate becomes noisy in proportion to the factor.
+# With an initial error of (0.5 A, 10 rad/s) and no noise: between 12 and 12.4 (poles near $-3700$,
+# $-4900$, inside the hands-on range) the gain is smallest, $|e_i|$ is 0.005–0.05 A after 1 ms and never
+# exceeds its start — the observer hardly moves the plant's own electrical mode ($-4968$), it mainly adds
+# a speed pole. Lower in the range (8.3–10) the error first peaks at 2.5–6.7 A. Slower still the gain grows
+# again: as fast as $A - BK$ (factor 1) it is $L \approx (2.7\cdot10^4, -4.3\cdot10^3)$, since slowing the
+# plant's fast mode takes gain too, and the current's error peaks at 287 A; in the loop the wrong estimate
+# throws the motor far off (the banner says so). Far faster (50) the error peaks again (39 A), and with
+# noise on $\omega$ the estimate of $i$ becomes as noisy as the gain is large: at a noise of 0.5 rad/s the
+# spread of $e_i$ is 0.006 A at 12, 0.07 A at 20 and 2.1 A at 50.
 #
 # ## 7 The Kalman filter
 #
@@ -342,8 +389,7 @@ widgets.Explorer(
 # with **process noise** $\mathbf v$ (it moves the states) and **measurement noise** $w$ (it corrupts the
 # output). Then $\dot{\mathbf e} = (A - LC)\,\mathbf e + \mathbf v - L w$: a large $L$ forgets the initial
 # error fast but lets more measurement noise in; a small one trusts the model and lets the process noise
-# accumulate. The noises are assumed Gaussian and white, with zero mean, uncorrelated in time and with
-# each other:
+# accumulate. The noises are assumed white, with zero mean, uncorrelated in time and with each other:
 #
 # $$E\{\mathbf v(t)\} = 0, \quad E\{\mathbf v(t)\mathbf v(\tau)^T\} = Q\,\delta(t - \tau), \quad
 #   E\{w(t)w(\tau)^T\} = R\,\delta(t - \tau), \quad E\{w(t)\mathbf v(\tau)^T\} = 0 .$$
@@ -353,7 +399,13 @@ widgets.Explorer(
 # infinite variance; sampled, it has a finite one.) $Q$ and $R$ are the covariance matrices — the spread
 # of the disturbances. The reminder on correlation: $\rho_{X,Y} = \operatorname{cov}(X, Y)/(\sigma_X\sigma_Y)
 # \in [-1, 1]$, $\pm 1$ fully correlated, 0 uncorrelated (the slide writes the covariance as
-# $\sigma_{X,Y}^2$; it is $\sigma_{X,Y}$, not a square). For the noise sequences of this lab:
+# $\sigma_{X,Y}^2$; it is $\sigma_{X,Y}$, not a square).
+#
+# The slide calls these properties "Gaussian". They are two separate assumptions: *white* is what the list
+# says — zero mean, values at different instants uncorrelated (a flat spectrum); *Gaussian* is the
+# distribution of each value, $N(0, Q)$. For white noise of given covariances the Kalman filter is the best
+# *linear* estimator whatever the distribution; if the noise is Gaussian too, no estimator at all does
+# better. The lab draws Gaussian white sequences. For the noise sequences of this lab:
 
 # %%
 dt = 1e-4                                            # sampling time in s
@@ -408,7 +460,12 @@ print("its error poles, eig(A − L C):", analysis.format_poles(np.linalg.eigval
 #    $\hat{\mathbf x}_{k+1} = \hat{\mathbf x}_{k+1|k} + L_{k+1}(y_{k+1} - C\hat{\mathbf x}_{k+1|k})$,
 #    $P_{k+1} = P_{k+1|k} - L_{k+1}CP_{k+1|k}$.
 #
-# Unlike Luenberger's constant $L$, the gain is updated at every step. Here is the loop, for the motor
+# Unlike Luenberger's constant $L$, the gain is updated at every step — the slide's "varying feedback gain
+# $L(t)$". Note what it varies with: $P_k$ and $L_k$ depend on $A$, $C$, $Q$, $R$ and $P_0$ only, never on
+# the measurements, so the whole sequence could be computed offline; and for a time-invariant model it
+# converges to the constant gain of the algebraic Riccati equation (section 7.1, and below in discrete
+# time). The variation is only the transient from $P_0$: once it has passed, the Kalman filter *is* an
+# observer with a constant gain. Here is the loop, for the motor
 # sampled at $dt = 0.1$ ms, the load torque noisy ($Q = G\sigma_M^2G^T$, $\sigma_M = 10^{-3}$ N m) and
 # the speed measured with $\sigma_w = 0.5$ rad/s, a voltage step of 1 V, and the filter started unsure
 # ($P_0 = \operatorname{diag}(0.01, 1)$) from a wrong speed estimate of 5 rad/s:
@@ -462,39 +519,81 @@ print(f"gain of ω after 1 ms: {gains[10, 1]:.3g}, after 10 ms: {gains[100, 1]:.
 # %% [markdown]
 # ### 7.3 Kalman against Luenberger on the same data
 #
-# The same measurements through a discrete Luenberger observer with constant gain, its error poles at
-# the continuous $-0.75\lambda_I$ and $-0.5\lambda_I$ (mapped by $z = e^{s\,dt}$; in the filter's form the
-# error obeys $\mathbf e_k = (A - LCA)\,\mathbf e_{k-1}$, so `observer_gain(A, C A, poles)`), and through
-# the steady-state Kalman filter (`design.run_estimator` with either gain). The variances of the errors
-# over the second half, when the start is forgotten:
+# The same measurements through estimators with constant gains, all in the filter's form
+# (`design.run_estimator`; the error obeys $\mathbf e_k = (A - LCA)\,\mathbf e_{k-1}$ plus noise, so a
+# Luenberger gain for the continuous poles $s_i$ is `observer_gain(A, C A, exp(s_i dt))`): the model alone
+# ($L = 0$); a Luenberger observer with its poles at $-0.75\lambda_I$ and $-0.5\lambda_I$, as in the
+# hands-on task; one with poles picked for this noise, $-100$ and $-\lambda_I$ (the plant's electrical mode
+# left where it is, the speed's error pole moved from $-34$ to $-100$); the steady-state Kalman filter; and
+# the Kalman filter with its varying gain. To be fair, every one starts from the true state, so none has a
+# wrong start to forget. Two measures of the error: the mean square over the second half of this one run
+# (500 samples, but correlated ones: the slow error pole has a time constant of about 20 ms), and the
+# exact steady-state variance $E\{e^2\}$, from the discrete Lyapunov equation of the error
+# (`design.estimator_covariance`; for the varying gain, the covariance propagated sample by sample from the
+# true start, averaged over the second half):
 
 # %%
 lambda_current = -lab10.TASK.eigenvalues()[0]
 L_luenberger = design.observer_gain(A_d, C @ A_d, np.exp(np.array([-0.75, -0.5]) * lambda_current * dt))
-luenberger = design.run_estimator(A_d, B_d, C, L_luenberger, y_k, u=u_k, x0=[0.0, 5.0])
-kalman = design.run_estimator(A_d, B_d, C, L_steady, y_k, u=u_k, x0=[0.0, 5.0])
+L_tuned = design.observer_gain(A_d, C @ A_d, np.exp(np.array([-100.0, -lambda_current]) * dt))
+true_start = truth[0]
+varying = design.kalman_filter(A_d, B_d, C, Q_d, R_d, y_k, u=u_k, x0=true_start, P0=np.diag([0.01, 1.0]))
 second_half = slice(samples // 2, None)
-print(f"{'':24s} {'gain (i, ω)':>22s} {'var e_i in A²':>14s} {'var e_ω in (rad/s)²':>20s}")
-for name, estimate, gain in (("Luenberger", luenberger, L_luenberger), ("steady-state Kalman", kalman, L_steady),
-                             ("Kalman (varying gain)", library.x, gains[-1])):
-    errors = truth[second_half] - estimate[second_half]
-    print(f"{name:24s} {str(shown(np.ravel(gain))):>22s} {np.var(errors[:, 0]):14.3g} {np.var(errors[:, 1]):20.3g}")
-print(f"the measurement itself: var(y − ω) = {np.var(speed_noise[second_half]):.3g} (rad/s)²")
+
+
+def propagated_covariance(gain_sequence) -> np.ndarray:
+    """E{e e^T} of the estimates x_hat_k, sample by sample from an error-free start."""
+    prior, posteriors = np.zeros((2, 2)), []
+    for gain in gain_sequence:
+        corrector = np.eye(2) - gain @ C
+        posteriors.append(corrector @ prior @ corrector.T + gain @ R_d @ gain.T)
+        prior = A_d @ posteriors[-1] @ A_d.T + Q_d
+    return np.array(posteriors)
+
+
+estimators = {"model alone (L = 0)": np.zeros((2, 1)), "Luenberger −0.75, −0.5 λ_I": L_luenberger,
+              "Luenberger −100, −λ_I": L_tuned, "steady-state Kalman": L_steady}
+print(f"{'':27s} {'gain (i, ω)':>20s} {'error poles in 1/s':>20s} {'e_i²: this run':>15s} {'exact':>9s} "
+      f"{'e_ω²: this run':>15s} {'exact':>9s}")
+for name, gain in estimators.items():
+    estimate = design.run_estimator(A_d, B_d, C, gain, y_k, u=u_k, x0=true_start)
+    exact = design.estimator_covariance(A_d, C, gain, Q_d, R_d)
+    poles = analysis.format_poles(np.log(np.linalg.eigvals(A_d - gain @ C @ A_d).astype(complex)) / dt)
+    run_ms = np.mean((truth - estimate)[second_half] ** 2, axis=0)
+    print(f"{name:27s} {str(shown(np.ravel(gain))):>20s} {poles:>20s} {run_ms[0]:15.3g} {exact[0, 0]:9.3g} "
+          f"{run_ms[1]:15.3g} {exact[1, 1]:9.3g}")
+run_ms = np.mean((truth - varying.x)[second_half] ** 2, axis=0)
+exact = np.mean(propagated_covariance(varying.gains)[second_half], axis=0)
+print(f"{'Kalman, varying gain':27s} {'from ' + str(shown(varying.gains[0].ravel())):>20s} {'':>20s} "
+      f"{run_ms[0]:15.3g} {exact[0, 0]:9.3g} {run_ms[1]:15.3g} {exact[1, 1]:9.3g}")
+print(f"the measurement itself: mean square of y − ω = {np.mean(speed_noise[second_half] ** 2):.3g} (rad/s)², "
+      f"σ_w² = {sigma_speed**2:.3g}")
+luenberger = design.run_estimator(A_d, B_d, C, L_luenberger, y_k, u=u_k, x0=true_start)
+kalman = design.run_estimator(A_d, B_d, C, L_steady, y_k, u=u_k, x0=true_start)
 
 # %%
 fig, ax = plt.subplots(figsize=(8.0, 3.2))
-ax.plot(time_ms, truth[:, 0], label="true i", linewidth=2)
-ax.plot(time_ms, luenberger[:, 0], label="Luenberger î", linewidth=0.8)
-ax.plot(time_ms, kalman[:, 0], "--", label="Kalman î")
+ax.plot(time_ms, luenberger[:, 0], label="Luenberger î (−0.75, −0.5 λ_I)", linewidth=0.8, color="C2")
+ax.plot(time_ms, kalman[:, 0], label="Kalman î", linewidth=2.0, color="C1")
+ax.plot(time_ms, truth[:, 0], "--", label="true i", linewidth=1.2, color="k")      # on top, dashed: both show
 plots.time_axes(ax, "current i", "A", "the unmeasured current, estimated", xlabel="time t in ms")
 ax.legend(loc="upper right")
 plt.show()
 
 # %% [markdown]
-# The fast Luenberger observer trusts the noisy measurement and passes it to the current's estimate; the
-# Kalman filter weighs model and measurement by their variances and is orders of magnitude closer. With
-# a small $Q/R$ its gain is small — it forgets a wrong start slowly (the speed error of 5 rad/s above),
-# which the time-varying gain cures at the beginning, when $P$ is still large.
+# The Luenberger observer with the hands-on task's poles trusts the noisy measurement and passes it to the
+# current's estimate: its exact variance is about 60 000 times the Kalman filter's. That is the price of
+# *fast* poles, not of pole placement: the Kalman gain is itself a pole placement, at the poles the noise
+# levels choose ($-52.8$ and $-4968$ here: keep the electrical mode, slow the speed's error pole only a
+# little). Among all constant gains it gives the smallest exact error covariance — no other gain does
+# better on average, for either state — but the margin over well-chosen poles is modest: the Luenberger
+# observer at $-100$, $-\lambda_I$ has a variance of $e_i$ 1.6 times the Kalman filter's, and even the model
+# alone only 1.3 times, because this motor is stable and its load noise small. In this one run the tuned
+# Luenberger observer even comes out ahead in $e_i$: 500 correlated samples are too few to rank estimators
+# that close; the exact covariances rank them. Started from the true state, the varying gain brings
+# nothing over the second half: it has converged to the steady-state gain. It pays off at the start, when
+# the estimate is wrong and $P$ is large (the speed error of 5 rad/s in 7.2, which the small steady gain
+# alone would forget only with its 19 ms time constant).
 #
 # **Extensions** (named in the lecture):
 # - the *extended* Kalman filter (EKF) linearizes a nonlinear model around the current estimate at each step;
@@ -506,8 +605,10 @@ plt.show()
 # ## 8 Explore: how much to trust the model
 #
 # The same motor and data: the true noise levels and the filter's $Q/R$, as a factor on the true ratio
-# $\sigma_M^2/\sigma_w^2$ (1: the filter knows the noise). The Luenberger observer is the one of 7.3.
-# The noise sequences are those drawn above (seed 10), scaled.
+# $\sigma_M^2/\sigma_w^2$ (1: the filter knows the noise). The Luenberger observer is the one with the
+# hands-on poles of 7.3; both start from the true state, as there. The noise sequences are those drawn
+# above (seed 10), scaled. The readouts are the exact steady-state variances of the errors (the Lyapunov
+# equation of 7.3, with the true noise levels), not the spread of this one run.
 
 # %% tags=["nbval-ignore-output"]
 deterministic = np.empty((samples, 2))
@@ -529,9 +630,9 @@ def kalman_frame(ratio, load_level, speed_level):
     kalman_estimate = design.run_estimator(A_d, B_d, C, L_frame, measured, u=u_k)
     luenberger_estimate = (luenberger_parts[0] + load_level * luenberger_parts[1]
                            + speed_level * luenberger_parts[2])
-    late = slice(samples // 2, None)
-    var_kalman = np.var((true_states - kalman_estimate)[late, 0])
-    var_luenberger = np.var((true_states - luenberger_estimate)[late, 0])
+    true_Q, true_R = load_level**2 * G @ G.T, [[speed_level**2]]
+    var_kalman = np.diag(design.estimator_covariance(A_d, C, L_frame, true_Q, true_R))
+    var_luenberger = np.diag(design.estimator_covariance(A_d, C, L_luenberger, true_Q, true_R))
     error_poles = np.log(np.linalg.eigvals(A_d - L_frame @ C @ A_d).astype(complex)) / dt
     return widgets.Frame(
         {"current": widgets.TimeData(time_ms[shown_samples], {"i": true_states[shown_samples, 0],
@@ -542,8 +643,11 @@ def kalman_frame(ratio, load_level, speed_level):
                                                             "omega": true_states[shown_samples, 1],
                                                             "kalman": kalman_estimate[shown_samples, 1]},
                                    window=(-5.0, 30.0))},
-        {"var e_i Kalman": widgets.fmt(var_kalman, "A²"), "var e_i Luenberger": widgets.fmt(var_luenberger, "A²"),
-         "Kalman better by": f"{var_luenberger / var_kalman:.3g} ×",
+        {"var e_i Kalman": widgets.fmt(var_kalman[0], "A²"),
+         "var e_i Luenberger": widgets.fmt(var_luenberger[0], "A²"),
+         "var e_ω Kalman": widgets.fmt(var_kalman[1], "(rad/s)²"),
+         "var e_ω Luenberger": widgets.fmt(var_luenberger[1], "(rad/s)²"),
+         "Kalman better (e_i) by": f"{var_luenberger[0] / var_kalman[0]:.3g} ×",
          "Kalman gain (i, ω)": f"({L_frame[0, 0]:.2g}, {L_frame[1, 0]:.2g})",
          "Kalman error poles": analysis.format_poles(error_poles)})
 
@@ -553,17 +657,24 @@ widgets.Explorer(
     {"ratio": widgets.Param(1e-4, 1e4, 1.0, scale="log", label="filter's Q/R × true"),
      "load_level": widgets.Param(1e-4, 1e-2, 1e-3, scale="log", label="load noise σ_M", unit="N m"),
      "speed_level": widgets.Param(0.02, 2.0, 0.5, scale="log", label="speed noise σ_w", unit="rad/s")},
-    [[widgets.TimePanel([widgets.Curve("i", "true i"), widgets.Curve("luenberger", "Luenberger î", color="C2"),
-                         widgets.Curve("kalman", "Kalman î", "--", color="C1")], "current i", "A", key="current")],
-     [widgets.TimePanel([widgets.Curve("y", "measured y", color="0.75"), widgets.Curve("omega", "true ω"),
-                         widgets.Curve("kalman", "Kalman ω̂", "--", color="C1")], "speed ω", "rad/s", key="speed")]],
-    title="Kalman filter against a Luenberger observer (time in ms)", figsize=(8.6, 5.6))
+    [[widgets.TimePanel([widgets.Curve("luenberger", "Luenberger î", color="C2"),
+                         widgets.Curve("kalman", "Kalman î", color="C1"), widgets.Curve("i", "true i", "--", color="k")],
+                        "current i", "A", key="current", xlabel="time t in ms")],
+     [widgets.TimePanel([widgets.Curve("y", "measured y", color="0.75"), widgets.Curve("kalman", "Kalman ω̂", color="C1"),
+                         widgets.Curve("omega", "true ω", "--", color="k")], "speed ω", "rad/s", key="speed",
+                        xlabel="time t in ms")]],
+    title="Kalman filter against a Luenberger observer", figsize=(8.6, 5.6))
 
 # %% [markdown]
-# At a factor of 1 the Kalman filter's variance is the smallest; trusting the measurement more (large
-# factor) its gain grows towards the Luenberger observer's and so does its noise; trusting the model more
-# (small factor) it ignores the load's real disturbances. With little measurement noise the two come
-# close.
+# At a factor of 1 the Kalman filter's exact variance of $e_i$ is the smallest ($7.35\cdot10^{-7}$ A², against
+# $8.8\cdot10^{-7}$ at 0.1 and $1.7\cdot10^{-6}$ at 10): the filter that knows the noise beats itself
+# mistuned either way. Trusting the measurement more (large factor) its gain grows, its slow error pole
+# moves left towards the Luenberger observer's, and the measurement noise comes in — at $10^4$ its error
+# of $\omega$ is even larger than the Luenberger observer's. Trusting the model more (small factor) its gain
+# goes to zero and it becomes the model alone ($9.4\cdot10^{-7}$ A²), which on this stable motor with a small
+# load noise costs little. The Luenberger observer with the hands-on poles is thousands of times worse in
+# $e_i$; it comes closest with little measurement noise (at $\sigma_w = 0.02$ rad/s their errors of
+# $\omega$ nearly agree).
 #
 # ## 9 Hands-on session 10: an observer of the motor's current
 #
@@ -653,6 +764,8 @@ lab10.task2(observer_run)
 #   observer a few times faster than the loop — not as fast as possible, because measurement noise passes
 #   through $L$.
 # - The Kalman filter chooses the gain from the noise covariances $Q$ and $R$, step by step (time update,
-#   measurement update); its gain converges to the Riccati equation's, and on noisy data it beats any
-#   constant gain picked by pole placement.
+#   measurement update); the gains do not depend on the data and converge to the constant gain of the
+#   Riccati equation. That gain is optimal among constant gains — the smallest error covariance — and it
+#   is itself a pole placement, at poles the noise chooses: fast poles pass the noise, well-chosen ones come
+#   close to it (here within a factor 1.6).
 # - An observer only knows what its model knows: an unmeasured load torque biases the estimate.
