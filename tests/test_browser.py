@@ -23,6 +23,7 @@ import time
 import urllib.request
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 LABS = Path(__file__).resolve().parents[1] / "labs"
@@ -326,13 +327,18 @@ def _pointer_notebooks() -> list[Path]:
 
 
 POINTER_EXPLORERS = ("import json as _j; from course_lib.widgets.testing import find_explorers as _f, "
-                     "pointer_targets as _p; print(_j.dumps([{'title': e.title, 'targets': _p(e), "
+                     "pointer_targets as _p, pointer_centres as _c; print(_j.dumps([{'title': e.title, "
+                     "'targets': _p(e), 'centres': _c(e), "
                      "'values': {k: v if isinstance(v, str) else float(v) for k, v in e.values.items()}} "
                      "for e in _f() if e.pointer]))")
 
 POINTER_STATE = ("from course_lib.widgets.testing import find_explorers as _f; "
                  "print([(e.title[:30], e.pointer.grab is not None, e.values, e.frame.banner) "
                  "for e in _f() if e.pointer])")
+
+POINTER_VALUES = ("import json as _j; from course_lib.widgets.testing import find_explorers as _f; "
+                  "print(_j.dumps([{k: v if isinstance(v, str) else float(v) for k, v in e.values.items()} "
+                  "for e in _f() if e.pointer]))")
 
 # Resolve with the milliseconds from the next pointer move over the plot until it shows new pixels.
 ARM_MOVE = """(plot) => {
@@ -342,7 +348,7 @@ ARM_MOVE = """(plot) => {
     plot.addEventListener('mousemove', () => { moved = performance.now(); }, {once: true, capture: true});
     window.__courseLabsMove = (async () => {
         const armed = performance.now();
-        while (performance.now() - armed < 10000) {
+        while (performance.now() - armed < 5000) {
             await frame();
             if (moved !== null && plot.src !== before) {
                 // A newer image may replace this one while it decodes: then wait for that one.
@@ -354,6 +360,13 @@ ARM_MOVE = """(plot) => {
         return -1;
     })();
 }"""
+
+
+def _same_values(a: list[dict], b: list[dict]) -> bool:
+    """Slider values equal up to the browser's rounding of floats."""
+    return all(x.keys() == y.keys() and all(
+        x[k] == y[k] if isinstance(x[k], str) else abs(x[k] - y[k]) <= 1e-9 * max(1.0, abs(y[k])) for k in x)
+        for x, y in zip(a, b))
 
 
 @pytest.mark.parametrize("notebook", _pointer_notebooks(), ids=str)
@@ -376,20 +389,36 @@ def test_dragging_on_the_plot_moves_its_sliders_and_redraws(lab_server, browser,
             plot = box.locator(PLOT).first
             plot.wait_for(state="visible", timeout=30_000)
             page.wait_for_timeout(300)
-            rect = plot.bounding_box()
-            scale = rect["width"] / page.evaluate("(img) => img.naturalWidth", plot.element_handle())
             x0, y0 = explorer["targets"][0]
-            x, y = rect["x"] + x0 * scale, rect["y"] + y0 * scale
+            for _ in range(5):                   # bring the target itself into the viewport (the plot is tall)
+                rect = plot.bounding_box()
+                scale = rect["width"] / page.evaluate("(img) => img.naturalWidth", plot.element_handle())
+                x, y = rect["x"] + x0 * scale, rect["y"] + y0 * scale
+                if 100 < y < 900:
+                    break
+                page.mouse.move(700, 500)
+                page.mouse.wheel(0, y - 500)
+                page.wait_for_timeout(400)
+            # Towards the middle of the plot, 10 pixels a move (more than a slider position): a marker at the
+            # edge must not be held there.
+            cx, cy = explorer["centres"][0]
+            toward = np.array([cx - x0, cy - y0])
+            toward = toward / max(float(np.hypot(*toward)), 1e-9) if np.hypot(*toward) > 1 else np.array([-1.0, 0.0])
             page.mouse.move(x, y)
             page.mouse.down()
+            values = json.loads(page.evaluate(KERNEL_PRINT, POINTER_VALUES))
             for step in range(1, 9):
                 page.evaluate(ARM_MOVE, plot.element_handle())
-                page.mouse.move(x - 3 * step, y - 2 * step)
+                page.mouse.move(x + 10 * step * toward[0], y + 10 * step * toward[1])
                 elapsed = page.evaluate("() => window.__courseLabsMove")
+                now = json.loads(page.evaluate(KERNEL_PRINT, POINTER_VALUES))
+                if elapsed < 0 and _same_values(now, values):
+                    continue                     # a place the marker cannot follow to: nothing to redraw
                 if elapsed < 0:
                     state = page.evaluate(KERNEL_PRINT, POINTER_STATE)
-                    pytest.fail(f"{notebook}: the plot did not change within 10 s of pointer move {step} "
-                                f"(at {x - 3 * step:.0f}, {y - 2 * step:.0f} px of the page; {state})")
+                    pytest.fail(f"{notebook}: the sliders moved but the plot did not change within 5 s of pointer "
+                                f"move {step} (from {x:.0f}, {y:.0f} px of the page; {state})")
+                values = now
                 timings.append(elapsed / 1e3)
             page.mouse.up()
             page.wait_for_timeout(300)

@@ -428,9 +428,13 @@ class Explorer:
                         "frame": t1 - t0, "panels": t2 - t1, "render": t3 - t2 - encode, "encode": encode,
                         "total": t3 - t0}
 
-    def _on_change(self, _change) -> None:
-        if not self._holding:
-            self.update()
+    def _on_change(self, change) -> None:
+        if self._holding:
+            return
+        old, new = change.get("old"), change.get("new")
+        if isinstance(old, float) and isinstance(new, float) and abs(new - old) <= 1e-12 * max(1.0, abs(old)):
+            return        # the browser's slider rounding a value to its own floats: nothing to redraw
+        self.update()
 
     def set(self, **values) -> None:
         """Move sliders to ``values`` (by parameter name), as a student would; one frame for all of them."""

@@ -343,8 +343,8 @@ class PointerInput:
                 self._drag_to(x, y)
             return
         if kind == "mousemove":
-            if self.grab is not None and event.get("buttons", 1) == 0:
-                self._release()                    # released outside the figure
+            # Moves come through a throttle, presses do not: a move made before the press can arrive after
+            # it. So a move never ends a drag (its button state may be stale); a release or leaving does.
             if self.grab is not None:
                 self._drag_to(x, y)
             else:

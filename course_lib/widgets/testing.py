@@ -19,7 +19,7 @@ import numpy as np
 from .base import Explorer
 
 __all__ = ["find_explorers", "slider_positions", "random_position", "sweep", "random_settings", "time_moves",
-           "pointer_targets", "drag"]
+           "pointer_targets", "pointer_centres", "drag"]
 
 
 def find_explorers() -> list[Explorer]:
@@ -113,6 +113,19 @@ def pointer_targets(explorer: Explorer) -> list[tuple[float, float]]:
             s = poles[np.argmax(poles.imag)]
             targets.append(data_to_pixel(tool.ax, s.real, s.imag))
     return targets
+
+
+def pointer_centres(explorer: Explorer) -> list[tuple[float, float]]:
+    """Image pixels (origin top left) of the centre of each pointer tool's axes, one per target."""
+    centres = []
+    if explorer.pointer is None:
+        return centres
+    for tool in explorer.pointer.tools:
+        box, height = tool.ax.bbox, tool.ax.figure.bbox.height
+        centre = ((box.x0 + box.x1) / 2, height - (box.y0 + box.y1) / 2)
+        count = len(tool.handles) if hasattr(tool, "handles") else 1
+        centres += [centre] * count
+    return centres
 
 
 def drag(explorer: Explorer, start: tuple[float, float], moves, release: bool = True) -> None:
