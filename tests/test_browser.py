@@ -330,15 +330,15 @@ POINTER_EXPLORERS = ("import json as _j; from course_lib.widgets.testing import 
                      "pointer_targets as _p, pointer_centres as _c; print(_j.dumps([{'title': e.title, "
                      "'targets': _p(e), 'centres': _c(e), "
                      "'values': {k: v if isinstance(v, str) else float(v) for k, v in e.values.items()}} "
-                     "for e in _f() if e.pointer]))")
+                     "for e in _f(latest=True) if e.pointer]))")
 
 POINTER_STATE = ("from course_lib.widgets.testing import find_explorers as _f; "
                  "print([(e.title[:30], e.pointer.grab is not None, e.values, e.frame.banner) "
-                 "for e in _f() if e.pointer])")
+                 "for e in _f(latest=True) if e.pointer])")
 
 POINTER_VALUES = ("import json as _j; from course_lib.widgets.testing import find_explorers as _f; "
                   "print(_j.dumps([{k: v if isinstance(v, str) else float(v) for k, v in e.values.items()} "
-                  "for e in _f() if e.pointer]))")
+                  "for e in _f(latest=True) if e.pointer]))")
 
 # Resolve with the milliseconds from the next pointer move over the plot until it shows new pixels.
 ARM_MOVE = """(plot) => {

@@ -312,12 +312,16 @@ class Explorer:
         The pointer's router, when there are pointer tools (``pointer.handle(event)`` takes a browser event).
     """
 
+    _made = 0
+
     def __init__(self, frames: Callable[..., Frame], params: Mapping, panels, *, title: str = "",
                  columns: int | None = None, figsize: tuple[float, float] | None = None,
                  readout_columns: int = 3, renderer: Callable | None = None, pointer=(),
                  pointer_hint: str | None = None):
         if not callable(frames):
             raise ValueError("frames must be a function of the parameters that returns a widgets.Frame.")
+        Explorer._made += 1
+        self.serial = Explorer._made          # creation order, for finding the newest in a kernel
         if not params:
             raise ValueError("params must name at least one parameter with its slider range.")
         self.frames = frames

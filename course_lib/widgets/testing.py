@@ -22,9 +22,17 @@ __all__ = ["find_explorers", "slider_positions", "random_position", "sweep", "ra
            "pointer_targets", "pointer_centres", "drag"]
 
 
-def find_explorers() -> list[Explorer]:
-    """Every :class:`~course_lib.widgets.base.Explorer` alive in this process, in creation order."""
-    return [obj for obj in gc.get_objects() if isinstance(obj, Explorer)]
+def find_explorers(latest: bool = False) -> list[Explorer]:
+    """Every :class:`~course_lib.widgets.base.Explorer` alive in this process, in creation order.
+
+    With ``latest``, only the newest of each title: a lab run twice in one kernel keeps the first run's
+    explorers alive (their widgets are still open), and only the second run's are on the page.
+    """
+    found = sorted((obj for obj in gc.get_objects() if isinstance(obj, Explorer)), key=lambda e: e.serial)
+    if latest:
+        newest = {explorer.title: explorer for explorer in found}
+        found = [explorer for explorer in found if newest[explorer.title] is explorer]
+    return found
 
 
 def slider_positions(slider, count: int = 5) -> list:
