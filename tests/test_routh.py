@@ -51,6 +51,34 @@ def test_random_polynomials_count_like_numpy_roots():
         assert count.stable == bool(np.all(roots.real < 0))
 
 
+def random_roots_off_the_axis(rng, count):
+    """``count`` roots (complex ones in pairs), none within 0.05 of the imaginary axis."""
+    roots = []
+    while len(roots) < count:
+        real = rng.choice([-1.0, 1.0]) * rng.uniform(0.05, 3.0)
+        if len(roots) + 2 <= count and rng.random() < 0.5:
+            pair = complex(real, rng.uniform(0.1, 4.0))
+            roots += [pair, pair.conjugate()]
+        else:
+            roots.append(real)
+    return roots
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_random_polynomials_with_roots_on_the_imaginary_axis(seed):
+    """A pair ±jω (or two) given as float coefficients: the zero row is found despite the rounding."""
+    rng = np.random.default_rng(seed)
+    for _ in range(300):
+        axis = [1j * w * sign for w in rng.uniform(0.2, 5.0, size=int(rng.integers(1, 3))) for sign in (1, -1)]
+        others = random_roots_off_the_axis(rng, int(rng.integers(0, 6)))
+        coefficients = rng.uniform(0.2, 5.0) * np.real(np.poly(axis + others))
+        count = analysis.routh_count(coefficients)
+        right = sum(np.real(r) > 0 for r in others)
+        assert (count.right_half_plane, count.imaginary_axis) == (right, len(axis)), (coefficients, axis, others)
+        assert count.verdict == ("unstable" if right else "marginally stable")
+        assert any("all zeros" in text for text in count.cases)
+
+
 def test_random_coefficients_count_like_numpy_roots():
     rng = np.random.default_rng(17)
     for _ in range(400):
@@ -97,6 +125,18 @@ def test_symbolic_array_of_example_17():
     for k in (3.0, 7.0, 8.0, 20.0):                                      # the same numbers as numerically
         numeric = analysis.routh_table([1.0, 5.0, k - 6.0, k])
         np.testing.assert_allclose(np.array(table.subs(K, k), dtype=float), numeric)
+
+
+def test_floats_mixed_with_a_symbol_become_exact_rationals():
+    K = sympy.Symbol("K")
+    column = list(analysis.routh_table([1e-8, 5.002e-5, 1.7e-3, 0.04 * K])[:, 0])
+    a3, a2, a1, psi = (sympy.Rational(text) for text in ("1e-8", "5.002e-5", "1.7e-3", "0.04"))
+    expected = [a3, a2, (a2 * a1 - a3 * psi * K) / a2, psi * K]
+    assert all(sympy.simplify(c - e) == 0 for c, e in zip(column, expected))
+    assert not any(c.atoms(sympy.Float) or c.atoms(sympy.Pow) - {p for p in c.atoms(sympy.Pow) if p.exp.is_integer}
+                   for c in column)                                      # no floats, no surds like 2**(177/266)
+    column = list(analysis.routh_table([1.4142135623730951, 1, K])[:, 0])
+    assert column[0] == sympy.Rational("1.4142135623730951") and not column[0].has(sympy.sqrt(2))
 
 
 def test_symbolic_special_cases_use_epsilon_and_the_auxiliary_polynomial():

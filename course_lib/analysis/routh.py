@@ -14,11 +14,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["routh_table", "routh_count", "RouthCount", "EPSILON"]
+__all__ = ["routh_table", "routh_count", "RouthCount", "EPSILON", "ZERO_TOLERANCE"]
 
 #: The small positive number that replaces a zero first element in a numeric array, relative to the
 #: largest coefficient: small enough for the signs that follow, large enough for double precision.
 EPSILON = 1e-7
+
+#: A computed entry of a numeric array counts as 0 when it is this small relative to the two
+#: products it is the difference of, ``(|b1 c(j+1)| + |c1 b(j+1)|) / |b1|``: what is left of them
+#: after rounding (roots on the imaginary axis given as floats leave such a residue of a zero row).
+ZERO_TOLERANCE = 1e-9
 
 
 def _is_symbolic(coefficients, with_symbols: bool = False) -> bool:
@@ -69,7 +74,14 @@ def _numeric_rules(values) -> tuple[list, _Rules]:
 def _symbolic_rules(values) -> tuple[list, _Rules]:
     import sympy
 
-    entries = [sympy.nsimplify(v) if isinstance(v, float) else sympy.sympify(v) for v in values]
+    # Every float, alone or inside an expression (0.04*K), becomes the rational of its shortest decimal
+    # form (5.002e-5 -> 2501/50000000): exact arithmetic, and no surd guessed from a float
+    # (1.4142135623730951 stays that number, not sqrt(2)).
+    def exact(value):
+        expression = sympy.sympify(value)
+        return expression.xreplace({f: sympy.Rational(repr(float(f))) for f in expression.atoms(sympy.Float)})
+
+    entries = [exact(v) for v in values]
     return entries, _Rules(sympy.Integer(0), sympy.Symbol("epsilon", positive=True),
                            lambda x: sympy.factor(sympy.cancel(x)), lambda x: sympy.simplify(x) == 0)
 
@@ -80,14 +92,18 @@ def _build(values, rules: _Rules, symbolic: bool):
     width = n // 2 + 1
     rows = [list(values[0::2]) + [rules.zero] * (width - len(values[0::2])),
             list(values[1::2]) + [rules.zero] * (width - len(values[1::2]))]
+    # Below what size each entry counts as 0: a coefficient of the polynomial against the largest one,
+    # a computed entry against the two products it is the difference of (ZERO_TOLERANCE).
+    given = 1e-12 * max(abs(v) for v in values) if not symbolic else 0.0
+    thresholds = [[given] * width, [given] * width]
     events = []
 
-    def zero(x, reference) -> bool:
+    def zero(x, threshold) -> bool:
         if symbolic:
             return rules.is_zero(x)
-        return abs(x) <= 1e-12 * max(reference, 1e-300)
+        return abs(x) <= threshold
 
-    rows = rows[:n + 1]
+    rows, thresholds = rows[:n + 1], thresholds[:n + 1]
     i = 1
     while i <= n:
         if i >= len(rows):
@@ -95,14 +111,16 @@ def _build(values, rules: _Rules, symbolic: bool):
             pivot = above[0]
             rows.append([rules.simplify((pivot * above2[j + 1] - above2[0] * above[j + 1]) / pivot)
                          if j + 1 < width else rules.zero for j in range(width)])
+            thresholds.append([0.0] * width if symbolic else      # (|b1 c(j+1)| + |c1 b(j+1)|) / |b1|
+                              [ZERO_TOLERANCE * (abs(above2[j + 1]) + abs(above2[0] * above[j + 1] / pivot))
+                               if j + 1 < width else 0.0 for j in range(width)])
         row, above = rows[i], rows[i - 1]
-        reference = 0.0 if symbolic else max(abs(x) for x in above + (rows[i - 2] if i >= 2 else []))
-        if all(zero(x, reference) for x in row):
+        if all(zero(x, threshold) for x, threshold in zip(row, thresholds[i])):
             degree = n - (i - 1)                    # the auxiliary polynomial of the row above
             rows[i] = [rules.simplify((degree - 2 * k) * above[k]) if degree - 2 * k > 0 else rules.zero
                        for k in range(width)]
             events.append(("zero row", i, degree, list(above)))
-        elif zero(row[0], reference):
+        elif zero(row[0], thresholds[i][0]):
             row[0] = rules.epsilon
             events.append(("zero first element", i, None, None))
         i += 1
@@ -125,14 +143,18 @@ def routh_table(coefficients):
     - a **row of zeros** is replaced by the coefficients of the derivative of the
       auxiliary polynomial formed from the row above (its roots, symmetric about
       the origin, are also roots of the polynomial: on the imaginary axis, for
-      instance).
+      instance). With numbers, a computed entry counts as 0 when it is below
+      :data:`ZERO_TOLERANCE` times the size of the two products it is formed of,
+      so that the rounding of float coefficients does not hide such a row.
 
     Parameters
     ----------
     coefficients : sequence of float, or of sympy expressions
         The polynomial's coefficients, highest power first (``a0 != 0``). When
         one of them is a sympy object (a gain ``K``, or ``sympy.Integer(1)`` to
-        ask for exact arithmetic), the array is computed symbolically.
+        ask for exact arithmetic), the array is computed symbolically; floats, alone
+        or inside an expression (``0.04*K``), then count as the exact rationals of
+        their decimal form (``0.04`` is ``1/25``).
 
     Returns
     -------
