@@ -105,6 +105,26 @@ def test_stability_margin_is_the_inverse_peak_sensitivity():
     peak_sensitivity = np.max(np.abs(1.0 / (1.0 + response)))
     assert analysis.stability_margin(response) == pytest.approx(1.0 / peak_sensitivity)
     assert np.isnan(analysis.stability_margin([np.nan]))
+    margin, frequency = analysis.stability_margin(response, omega, with_frequency=True)
+    assert margin == pytest.approx(1.0 / peak_sensitivity) and frequency in omega
+
+
+@pytest.mark.parametrize("loop", [
+    control.tf([4.0], [1.0, 2.0, 1.0, 0.0]),
+    control.tf(0.38 * np.array([1.0, 0.1, 0.55]), np.polymul([1.0, 1.0, 0.0], [1.0, 0.06, 0.5])),   # lecture viii
+])
+def test_stability_margin_of_a_system_does_not_depend_on_the_grid(loop):
+    fine = np.logspace(-2, 2, 400_001)
+    reference = float(np.min(np.abs(1.0 + analysis.system_response(loop, fine))))
+    for omega in (None, np.logspace(-2, 2, 300), np.logspace(-2, 2, 4000)):
+        margin, frequency = analysis.stability_margin(loop, omega, with_frequency=True)
+        assert margin == pytest.approx(reference, rel=1e-6)      # the fine grid only comes near the minimum
+        assert margin <= reference + 1e-12
+        assert abs(1.0 + analysis.system_response(loop, [frequency])[0]) == pytest.approx(margin, rel=1e-12)
+    coarse = analysis.system_response(loop, np.logspace(-2, 2, 300))
+    assert analysis.stability_margin(coarse) >= analysis.stability_margin(loop)
+    with pytest.raises(ValueError, match="omega"):
+        analysis.stability_margin(coarse, with_frequency=True)
 
 
 def test_same_frequency_response_sees_one_behaviour_in_any_form():

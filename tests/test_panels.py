@@ -85,6 +85,18 @@ def test_nyquist_margin_circle_touches_the_curve():
     assert explorer.readouts["stability margin"] == pytest.approx(expected)
 
 
+def test_nyquist_margin_circle_follows_the_frame_and_hides_for_nan():
+    def frame(k):
+        margin = float("nan") if k > 5.0 else 0.5
+        return widgets.Frame({"frequency": widgets.FrequencyData(OMEGA, {"L": k * RESPONSE}, stability_margin=margin)})
+
+    explorer = widgets.Explorer(frame, {"k": widgets.Param(0.05, 12.0, 1.0)}, [[widgets.NyquistPanel()]])
+    ring = explorer.lines["margin"]
+    np.testing.assert_allclose(np.abs(ring.get_xdata() + 1j * ring.get_ydata() + 1.0), 0.5, rtol=1e-9)
+    explorer.set(k=8.0)
+    assert len(ring.get_xdata()) == 0
+
+
 @pytest.mark.parametrize("make, panel", [(gain_explorer, 0), (gain_explorer, 1), (pole_explorer, 0)])
 def test_s_plane_panels_keep_equal_scales(make, panel):
     explorer = make()

@@ -200,7 +200,7 @@ def default_frequencies(poles, points: int = 500, decades: float = 2.0) -> np.nd
                        np.ceil(np.log10(magnitudes.max())) + decades, points)
 
 
-def stability_margin(loop_response) -> float:
+def stability_margin(loop, omega=None, *, with_frequency: bool = False):
     """Smallest distance of the Nyquist curve ``L(j w)`` from the critical point -1.
 
     It is the radius of the largest circle around -1 that the curve does not
@@ -209,17 +209,72 @@ def stability_margin(loop_response) -> float:
 
     Parameters
     ----------
-    loop_response : array_like of complex
-        ``L(j w)`` on a frequency grid (non-finite values are ignored).
+    loop : array_like of complex, or control.LTI
+        ``L(j w)`` on a frequency grid (non-finite values are ignored): the
+        smallest distance on the grid. Or the loop transfer itself (SISO): the
+        grid's smallest distance is then refined between its neighbouring
+        frequencies, so that the result does not depend on the grid.
+    omega : array_like, optional
+        Frequencies in rad/s of ``loop_response``, or where a system is evaluated
+        (by default :func:`default_frequencies` of its poles and zeros, 2000 points).
+    with_frequency : bool, optional
+        Return the frequency of the smallest distance too (needs ``omega`` for a
+        response given as an array).
 
     Returns
     -------
-    float
-        ``nan`` when no value is finite.
+    float, or (float, float)
+        ``s_m`` (``nan`` when no value is finite), and its frequency in rad/s when
+        ``with_frequency``.
+
+    Examples
+    --------
+    >>> loop = control.tf([4.0], [1.0, 2.0, 1.0, 0.0])
+    >>> round(stability_margin(loop), 4)
+    0.3046
     """
-    distance = np.abs(1.0 + np.asarray(loop_response, dtype=complex))
-    distance = distance[np.isfinite(distance)]
-    return float(distance.min()) if distance.size else float("nan")
+    if isinstance(loop, control.LTI):
+        if omega is None:
+            omega = default_frequencies(np.concatenate([np.atleast_1d(loop.poles()), np.atleast_1d(loop.zeros())]),
+                                        points=2000)
+        omega = np.asarray(omega, dtype=float)
+        if loop.ninputs != 1 or loop.noutputs != 1:
+            raise ValueError("loop must be a python-control system with one input and one output.")
+        ss = loop if isinstance(loop, control.StateSpace) else control.ss(loop)
+        distance_at = lambda w: np.abs(1.0 + frequency_response(ss.A, ss.B, ss.C, ss.D, np.atleast_1d(w)))
+        margin, frequency = _smallest_distance(distance_at(omega), omega)
+        if np.isfinite(margin):
+            margin, frequency = _refined(distance_at, omega, frequency, margin)
+    else:
+        distance = np.abs(1.0 + np.asarray(loop, dtype=complex))
+        if with_frequency and omega is None:
+            raise ValueError("stability_margin(..., with_frequency=True) of a response needs its frequencies omega.")
+        margin, frequency = _smallest_distance(distance, None if omega is None else np.asarray(omega, dtype=float))
+    return (margin, frequency) if with_frequency else margin
+
+
+def _smallest_distance(distance: np.ndarray, omega) -> tuple[float, float]:
+    finite = np.isfinite(distance)
+    if not np.any(finite):
+        return float("nan"), float("nan")
+    index = int(np.argmin(np.where(finite, distance, np.inf)))
+    return float(distance[index]), float("nan") if omega is None else float(omega[index])
+
+
+def _refined(distance_at, omega: np.ndarray, frequency: float, margin: float) -> tuple[float, float]:
+    """The minimum of ``distance_at`` between the grid neighbours of ``frequency`` (log scale)."""
+    from scipy.optimize import minimize_scalar
+
+    index = int(np.searchsorted(omega, frequency))
+    low, high = omega[max(index - 1, 0)], omega[min(index + 1, omega.size - 1)]
+    if not (low > 0 and high > low):
+        return margin, frequency
+    with np.errstate(all="ignore"):
+        found = minimize_scalar(lambda x: float(distance_at(10.0 ** x)[0]), method="bounded",
+                                bounds=(np.log10(low), np.log10(high)), options={"xatol": 1e-10})
+    if found.success and np.isfinite(found.fun) and found.fun < margin:
+        return float(found.fun), float(10.0 ** found.x)
+    return margin, frequency
 
 
 @dataclass(frozen=True)

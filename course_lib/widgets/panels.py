@@ -380,11 +380,16 @@ class FrequencyData:
         Frequency responses over ``omega`` by the keys of the panel's curves.
     margins : course_lib.analysis.Margins, optional
         Margins of the loop transfer, marked on a Bode plot of a loop.
+    stability_margin : float, optional
+        The radius of a :class:`NyquistPanel`'s circle around -1; by default the
+        smallest distance of the drawn curve from -1. ``nan`` hides the circle
+        (an unstable closed loop, where the distance means nothing).
     """
 
     omega: np.ndarray
     responses: dict
     margins: analysis.Margins | None = None
+    stability_margin: float | None = None
 
 
 class BodePanel(Panel):
@@ -544,7 +549,7 @@ class NyquistPanel(Panel):
         response = np.asarray(data.responses.get(self.curve.key, []), dtype=complex)
         self.lines[self.curve.key].set_data(response.real, response.imag)
         self.lines["mirror"].set_data(response.real, -response.imag)
-        margin = analysis.stability_margin(response)
+        margin = analysis.stability_margin(response) if data.stability_margin is None else data.stability_margin
         if np.isfinite(margin):
             ring = -1.0 + margin * self._circle
             self.lines["margin"].set_data(ring.real, ring.imag)
