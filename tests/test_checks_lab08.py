@@ -17,6 +17,15 @@ def by_hand(Kp):
     return control.tf([Kp * PSI], np.polymul([1.0, 0.0], np.polyadd(np.polymul([L, R], [J, B]), [PSI**2])))
 
 
+def rounded(Kp):
+    """L(s) with the normalized coefficient 5002 of s^2 rounded to 5000."""
+    den = np.polymul([1.0, 0.0], np.polyadd(np.polymul([L, R], [J, B]), [PSI**2]))
+    den = den / den[0]
+    assert round(den[1]) == 5002
+    den[1] = 5000.0
+    return control.tf([Kp * PSI / (L * J)], den)
+
+
 def from_the_model(Kp):
     motor = models.dc_motor(R=R, L=L, psi=PSI, B=B, J=J, output="position")
     return control.series(control.tf([Kp], [1.0]), analysis.channel(motor, "u", "phi"))
@@ -55,6 +64,9 @@ def test_task1_accepts_the_loop_at_one_gain(capsys):
     (lambda Kp: control.tf([Kp * PSI], np.polymul([1.0, 0.0], np.polymul([L, R], [J, B]))), "back-EMF"),
     (lambda Kp: models.dc_motor(output="position"), "2 inputs"),
     (lambda Kp: 1 / 0, "ZeroDivisionError"),
+    (lambda Kp: -by_hand(Kp), "sign is wrong"),
+    (lambda Kp: control.feedback(by_hand(Kp), 1, sign=1), "positive feedback"),
+    (rounded, "close to Kp P\\(s\\) but not equal .*rounded"),
     (lambda Kp: [1.0, 2.0], "python-control system"),
 ])
 def test_task1_names_the_usual_mistakes(answer, words):
@@ -67,8 +79,12 @@ def test_task1_with_one_system_rejects_the_usual_mistakes():
         lab08.task1(3.0 * TASK.motor("speed"))
     with pytest.raises(CheckFailed, match="closed loop"):
         lab08.task1(control.feedback(by_hand(10.0), 1))
-    with pytest.raises(CheckFailed, match="not the loop transfer"):
-        lab08.task1(-by_hand(10.0))                                   # positive feedback, or a sign lost
+    with pytest.raises(CheckFailed, match="sign is wrong"):
+        lab08.task1(-by_hand(10.0))                                   # a sign lost
+    with pytest.raises(CheckFailed, match="positive feedback"):
+        lab08.task1(control.feedback(by_hand(10.0), 1, sign=1))
+    with pytest.raises(CheckFailed, match="rounded"):
+        lab08.task1(rounded(10.0))
 
 
 def bisection():
@@ -119,6 +135,10 @@ def test_task2_symbolic_route(capsys):
     ((0.0, 200.0), "not where the s\\^1 row"),
     ((5.0, 212.585), "lower end"),
     (("0", "a lot"), "single number"),
+    ((None, 212.585), "got None"),
+    ((0.0, None), "got None"),
+    ((212.585, 0.0), "swapped"),
+    ((0.0, np.complex128(212.585 + 1e-9j)), "complex"),
 ])
 def test_task2_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
@@ -155,10 +175,29 @@ def test_task3_accepts_any_route(answer, capsys):
     ((-212.585, 412.3), "positive gain"),
     ((212.585, 300.0), "not where the branches cross"),
     (("x", 412.3), "single number"),
+    ((212.585, np.complex128(412.31j)), "imaginary part"),
+    ((212.585, 412.31j), "imaginary part"),
+    ((212.585, np.roots(TASK.characteristic(212.585))[1:2]), "imaginary part"),
+    ((complex(212.585, 0.0), 412.31), "complex"),
+    ((412.31, 212.585), "swapped"),
 ])
 def test_task3_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
         lab08.task3(*answer)
+
+
+def test_task3_complex_input_gives_no_warning(recwarn):
+    with pytest.raises(CheckFailed):
+        lab08.task3(212.585, np.complex128(412.31j))
+    assert not recwarn.list
+
+
+def test_task2_generic_hint_uses_the_lectures_notation_and_gives_no_formula():
+    with pytest.raises(CheckFailed) as failure:
+        lab08.task2(0.0, 250.0)
+    message = str(failure.value)
+    assert "a0 s^3 + a1 s^2 + a2 s + a3" in message and "s^1 row" in message
+    assert "a2 a1" not in message and "/a2" not in message
 
 
 def test_references_come_from_the_model():

@@ -10,8 +10,10 @@ and the frequency of the crossing.
 The references are computed here from the motor model (the Routh bound with sympy),
 never pasted. Any route passes — symbolic, numeric bisection, the root locus, the gain
 margin of ``L`` at ``Kp = 1`` read at the phase crossover — and the usual slips (the
-speed output, the closed loop instead of the loop, the inequality turned round, a
-bound in dB or in Hz, the margin read at the gain crossover) get a hint that names them.
+speed output, the closed loop instead of the loop, a sign lost, rounded coefficients,
+the inequality turned round, the arguments swapped, a bound in dB or in Hz, a complex
+pole instead of its frequency, the margin read at the gain crossover) get a hint that
+names them.
 """
 
 from __future__ import annotations
@@ -100,13 +102,29 @@ def _what_it_is(response: np.ndarray, Kp: float | None) -> str:
                 "integral of ω (one more pole, at s = 0).")
     with np.errstate(all="ignore"):
         opened = response / (1.0 - response)        # if response = T = L / (1 + L), this is L
+        opened_positive = response / (1.0 + response)   # if response = L / (1 - L), this is L
     if _multiple_of(opened, position) is not None:
         return ("that is the closed loop L/(1 + L) (the transfer from the reference to φ): the loop transfer "
                 "function is the open loop, controller times plant, L = Kp P(s).")
+    if _multiple_of(opened_positive, position) is not None:
+        return ("that is the closed loop of positive feedback, L/(1 − L): the sign at the summing point is wrong, "
+                "and the loop transfer function is the open loop, controller times plant, L = Kp P(s).")
     c = _multiple_of(response, position)
+    if c is not None and abs(c.imag) <= 1e-6 * abs(c) and c.real < 0:
+        return ("that is −Kp P(s): the sign is wrong. The minus of negative feedback belongs to the summing point "
+                "(1 + L in the closed loop), not to L = Kp P(s).")
     if c is not None and Kp is not None:
         return (f"at Kp = {Kp:g} it is the motor's transfer function u → φ times {c.real:.4g}, not times Kp: "
                 "L(s) = Kp P(s) (the controller's gain in front of the plant).")
+    with np.errstate(all="ignore"):
+        ratio = response / (position * (1.0 if Kp is None else Kp))
+    if np.all(np.isfinite(ratio)):
+        c = np.median(ratio)
+        deviation = float(np.max(np.abs(ratio / c - 1.0))) if c != 0 else np.inf
+        if deviation < 0.05 and abs(c.imag) <= 0.05 * abs(c) and c.real > 0:
+            return (f"close to Kp P(s) but not equal (it differs by up to {100 * deviation:.2g} % over the "
+                    "frequencies): rounded coefficients? Keep the exact values of R, L, ψ, B, J through the "
+                    "derivation.")
     return ("it is not the loop transfer function of P position control: L(s) = Kp ψ / (s ((L s + R)(J s + B) + "
             "ψ²)); check the output (φ), the back-EMF term ψ² and the input (the voltage u, not M_L).")
 
@@ -144,14 +162,27 @@ def task1(loop_transfer) -> None:
         check.passed(f"L(s) = Kp P(s) with Kp = {c.real:.4g} (a function of Kp shows the whole task)")
 
 
+def _refuse_complex(name: str, value, what: str) -> None:
+    """A complex answer (a pole, an entry of ``np.roots``) gets a sentence before any cast drops its imaginary part."""
+    if isinstance(value, (str, bytes)) or value is None:
+        return
+    try:
+        complex_valued = np.iscomplexobj(np.asarray(value))
+    except (TypeError, ValueError):
+        return
+    if complex_valued:
+        raise CheckFailed(f"{name} = {value!r} is a complex number; {what}")
+
+
 def _as_bound(name: str, value) -> float:
     """A bound: a finite number, or infinity (``np.inf``) for "no bound"."""
+    _refuse_complex(name, value, "a bound on the gain is a real number.")
     try:
         number = float(np.asarray(value, dtype=float).reshape(()))
     except (TypeError, ValueError):
         raise CheckFailed(f"{name} should be a single number, got {value!r}.") from None
     if np.isnan(number):
-        raise CheckFailed(f"{name} should be a number, got nan.")
+        raise CheckFailed(f"{name} should be a number, got {value!r}.")
     return number
 
 
@@ -161,6 +192,9 @@ def task2(Kp_min, Kp_max) -> None:
         low, high = _as_bound("Kp_min", Kp_min), _as_bound("Kp_max", Kp_max)
         _, upper = TASK.routh_range()
         near = lambda value, reference, rtol=3e-3: np.isfinite(value) and abs(value - reference) <= rtol * abs(reference)
+        if near(low, upper) and abs(high) <= 1e-3 * upper:
+            raise CheckFailed("Kp_min and Kp_max are swapped: the lower end of the range comes first, "
+                              "task2(Kp_min, Kp_max).")
         if near(low, -upper) and abs(high) <= 1e-3 * upper or near(high, -upper):
             raise CheckFailed("the range has the wrong sign: Kp > 0 is given, and with Kp > 0 every first-column "
                               "element must be positive (the last one is Kp ψ).")
@@ -184,17 +218,24 @@ def task2(Kp_min, Kp_max) -> None:
             raise CheckFailed("Kp_max is what the s^1 row gives without the back-EMF: the coefficient of s is "
                               "R B + ψ², not R B.")
         check.require(near(high, upper),
-                      f"Kp_max = {high:.4g} is not where the s^1 row of the Routh array changes sign: for "
-                      "a3 s^3 + a2 s^2 + a1 s + a0 that row is (a2 a1 - a3 a0)/a2 > 0.")
+                      f"Kp_max = {high:.4g} is not where the s^1 row of the Routh array changes sign: write the "
+                      "characteristic polynomial as a0 s^3 + a1 s^2 + a2 s + a3 (a3 holds Kp), form the array and "
+                      "require the first element of the s^1 row to be positive.")
         check.passed(f"the closed loop is stable for {low:.4g} < Kp < {high:.6g}")
 
 
 def task3(Kp_crit, omega_crit) -> None:
     """Task 3: from the root locus, the gain where the branches cross the imaginary axis and the frequency there."""
     with Check("Task 3 (the crossing of the root locus)") as check:
+        _refuse_complex("Kp_crit", Kp_crit, "the gain is a real number (take the real part if the imaginary part "
+                                            "is only rounding).")
+        _refuse_complex("omega_crit", omega_crit, "the crossing is at s = ±jω: take the imaginary part of the "
+                                                  "pole, a frequency in rad/s.")
         gain, omega = as_number("Kp_crit", Kp_crit), as_number("omega_crit", omega_crit)
         reference_gain, reference_omega = TASK.crossing()
         near = lambda value, reference, rtol=0.02: abs(value - reference) <= rtol * abs(reference)
+        if near(gain, reference_omega) and near(omega, reference_gain):
+            raise CheckFailed("Kp_crit and omega_crit are swapped: the gain comes first, task3(Kp_crit, omega_crit).")
         if near(gain, 20.0 * np.log10(reference_gain)):
             raise CheckFailed("Kp_crit looks like a gain margin in dB: the gain at the crossing is a factor, "
                               "10^(dB/20).")
