@@ -327,7 +327,8 @@ def _pointer_notebooks() -> list[Path]:
 
 POINTER_EXPLORERS = ("import json as _j; from course_lib.widgets.testing import find_explorers as _f, "
                      "pointer_targets as _p; print(_j.dumps([{'title': e.title, 'targets': _p(e), "
-                     "'values': {k: float(v) for k, v in e.values.items()}} for e in _f() if e.pointer]))")
+                     "'values': {k: v if isinstance(v, str) else float(v) for k, v in e.values.items()}} "
+                     "for e in _f() if e.pointer]))")                  # a Choice's value is its text
 
 # Resolve with the milliseconds from the next pointer move over the plot until it shows new pixels.
 ARM_MOVE = """(plot) => {
