@@ -420,9 +420,11 @@ axes[1, 1].set_title("Nyquist curves of 70·G: the phase decides")
 plt.show()
 for G, name in ((G1, "G1"), (G2, "G2"), (G3, "G3 (Padé)")):
     margins = analysis.loop_margins(70.0 * G)
+    poles = closed_loop(70.0 * G).poles()
+    dominant = poles[np.argsort(-poles.real)][:2]                  # the slowest pair: right-most first
     print(f"70·{name:10s} crossover {margins.gain_crossover:.3g} rad/s, phase margin {margins.phase_margin:5.1f}°, "
-          f"gain margin {margins.gain_margin_db:.3g} dB; closed-loop poles "
-          f"{analysis.format_poles(closed_loop(70.0 * G).poles()[:3])}…")
+          f"gain margin {margins.gain_margin_db:.3g} dB; dominant closed-loop poles "
+          f"{analysis.format_poles(dominant)}" + (f" (of {poles.size})" if poles.size > 2 else ""))
 
 # %% [markdown]
 # The magnitudes coincide, so does the gain crossover; the phase at the crossover does not, and with it the
@@ -452,14 +454,48 @@ print(f"undershoot {-np.min(y_nmp):.3f} at t = {t_nmp[np.argmin(y_nmp)]:.2f} s")
 # margins, but (!) poor stability. The **stability margin** $s_m$, the shortest distance of the Nyquist curve from
 # $-1$, tells the truth; it is the inverse of the peak sensitivity, $s_m = \min_\omega |1 + L(j\omega)| =
 # 1/\max_\omega |S(j\omega)|$ — and the error caused by a reference or a disturbance passes through $S$:
-# $E_r = S \cdot R$, $E_d = S G \cdot D$.
+# $E_r = S \cdot R$, $E_d = S G \cdot D$ (in magnitude; the error $e = r - y$ has $-S G\,D$), where the disturbance
+# $d$ enters at the plant's input, $y = G\,(u + d)$, and $G$ is the plant.
+#
+# **Why $S$ matters: the same disturbance, open and closed loop.** Without feedback the disturbance reaches the
+# output through the plant alone, $Y = G\,D$; with feedback, $Y = \dfrac{G}{1 + L} D = S\,G\,D$: the closed loop
+# multiplies the open loop's answer by $S$ at every frequency — it attenuates where $|S| < 1$ and amplifies where
+# $|S| > 1$. With our values, $G = \dfrac{1}{(s + 1)(0.1 s + 1)}$ and a P controller $C = 10$:
+
+# %%
+G_d = control.tf([1.0], np.polymul([1.0, 1.0], [0.1, 1.0]))
+C_d = 10.0
+t_d = sim.time_grid(8.0, 801)
+omega_d = np.logspace(-1, 2.5, 600)
+G_d_response = analysis.system_response(G_d, omega_d)
+S_d = 1.0 / (1.0 + C_d * G_d_response)
+open_d, closed_d = step_of(G_d, t_d), step_of(control.feedback(G_d, C_d), t_d)     # y for a step d, r = 0
+fig, (ax_t, ax_f) = plt.subplots(1, 2, figsize=(9.0, 3.3))
+ax_t.plot(t_d, open_d, label="open loop: Y = G D")
+ax_t.plot(t_d, closed_d, label=f"closed loop (C = {C_d:g}): Y = S G D")
+plots.time_axes(ax_t, "output y", "", "a step disturbance d at the plant input")
+ax_t.legend(fontsize=8)
+ax_f.semilogx(omega_d, 20 * np.log10(np.abs(G_d_response)), label="|G| (open loop)")
+ax_f.semilogx(omega_d, 20 * np.log10(np.abs(S_d * G_d_response)), label="|S G| (closed loop)")
+ax_f.semilogx(omega_d, 20 * np.log10(np.abs(S_d)), "--", color="0.4", label="|S|")
+ax_f.axhline(0.0, color="0.3", linewidth=0.8)
+plots.time_axes(ax_f, "magnitude in dB", "", "from d to y", xlabel="frequency ω in rad/s")
+ax_f.legend(fontsize=8, loc="lower left")
+plt.show()
+peak_d = int(np.argmax(np.abs(S_d)))
+S_static = 1.0 / (1.0 + C_d * control.dcgain(G_d))
+print(f"after a unit step of d: open loop y → {open_d[-1]:.3g}, closed loop y → {closed_d[-1]:.3g} = S(0) · G(0) "
+      f"with S(0) = 1/(1 + C G(0)) = {S_static:.3g}; peak |S| = {abs(S_d[peak_d]):.3g} at ω = {omega_d[peak_d]:.3g} "
+      "rad/s: there the closed loop amplifies the disturbance more than the open loop")
+
+# %% [markdown]
+# Back to Example 19:
 
 # %%
 omega19 = np.logspace(-2, 2, 4000)
 response19 = analysis.system_response(L19, omega19)
 margins19 = analysis.loop_margins(L19)
-s_m = analysis.stability_margin(response19)
-omega_sm = omega19[np.argmin(np.abs(1.0 + response19))]
+s_m, omega_sm = analysis.stability_margin(L19, with_frequency=True)     # the grid's minimum, refined
 print(f"gain margin {widgets.fmt(margins19.gain_margin_db, 'dB')} (the phase never reaches −180°), phase margin "
       f"{margins19.phase_margin:.1f}° at ω_gc = {margins19.gain_crossover:.3f} rad/s")
 print(f"stability margin s_m = {s_m:.3f} at ω = {omega_sm:.3f} rad/s; peak |S| = 1/s_m = {1 / s_m:.2f} "
@@ -519,6 +555,9 @@ for name, loop in (("100/(s + 1)", P1), ("100/(s − 1)", P1_unstable), ("P2, th
 #
 # $$|C \Delta P| < |1 + L| \iff |\Delta P(j\omega)| < \frac{|1 + L(j\omega)|}{|C(j\omega)|} \quad\text{for all } \omega .$$
 #
+# (The slide divides by $C$; the bound needs its magnitude $|C(j\omega)|$ — a controller is a transfer function, and
+# even a constant gain may be negative.)
+#
 # This is the **additive** description of unstructured uncertainty, $G_p = G_o + \Delta$; the **inverse additive**
 # one is $G_p^{-1} = G_o^{-1} + \Delta$, i.e. $G_p = \dfrac{G_o}{1 + \Delta G_o}$, suited to uncertainty at low
 # frequency.
@@ -560,18 +599,55 @@ unstable_members = sum(not analysis.is_stable(closed_loop(C20 * uncertain_plant(
 print(f"|CΔP| < |1 + L| at every frequency: {bound_holds}; members of the family with an unstable closed loop: "
       f"{unstable_members} of {len(family)}")
 print(f"smallest distance of the band from −1: {np.min(np.abs(1.0 + responses20)):.3f} "
-      f"(nominal s_m = {analysis.stability_margin(nominal):.3f})")
+      f"(nominal s_m = {analysis.stability_margin(C20 * uncertain_plant(1.0, 0.4)):.3f})")
 
 # %% [markdown]
 # Near the phase crossover the disks reach over $-1$: the condition $|C\Delta P| < |1 + L|$ fails there, and indeed some
 # members of the family (large $k$ with large $\tau$: $C k \ge 2/\tau$) are unstable. The condition is sufficient,
 # not necessary: it treats $\Delta P$ as any perturbation of that size; where it holds at every frequency, no member
-# can destabilize the loop. Lowering $C$ until it holds is a robust design (try $C = 2$).
+# can destabilize the loop. Lowering $C$ until it holds is a robust design.
+
+# %% [markdown]
+# How far must $C$ come down for the bound to hold? Both sides scale: $|C\Delta P|$ with $C$, and $|1 + C P|$ with it
+# too. The worst ratio $\max_\omega |C \Delta P| / |1 + L|$ over the grid, and the largest $C$ for which it stays
+# below 1 (it grows with $C$; found by bisection):
+
+# %%
+plant_nominal = analysis.system_response(uncertain_plant(1.0, 0.4), omega20)
+plant_spread = radius / C20                                         # max |ΔP| over the family, at each ω
+
+
+def ratio_over_omega(C):
+    """|C ΔP| / |1 + C P| over omega20: below 1 where the bound holds."""
+    return C * plant_spread / np.abs(1.0 + C * plant_nominal)
+
+
+def worst_ratio(C):
+    return float(np.max(ratio_over_omega(C)))
+
+
+low_C, high_C = 0.01, C20                                           # the bound holds at low_C, fails at high_C
+assert worst_ratio(low_C) < 1.0 <= worst_ratio(high_C)
+for _ in range(50):
+    middle = 0.5 * (low_C + high_C)
+    low_C, high_C = (middle, high_C) if worst_ratio(middle) < 1.0 else (low_C, middle)
+for C in (C20, 2.0):
+    print(f"C = {C:.3g}: worst |CΔP|/|1 + L| = {worst_ratio(C):.3g} at ω = "
+          f"{omega20[np.argmax(ratio_over_omega(C))]:.3g} rad/s")
+robust_members = sum(not analysis.is_stable(closed_loop(low_C * uncertain_plant(k, tau))) for k, tau in family)
+print(f"the bound holds for C < {low_C:.3g} (there the worst ratio reaches 1, at ω = "
+      f"{omega20[np.argmax(ratio_over_omega(low_C))]:.3g} rad/s); with C = {low_C:.3g}, unstable members of the "
+      f"family: {robust_members} of {len(family)}")
+
+# %% [markdown]
+# $C = 2$ is just too much: its worst ratio is a little above 1, near the phase crossover. Below the printed $C$ the
+# bound holds at every frequency, and no member of the family can be unstable.
 
 # %% [markdown]
 # ## 9 Explore: the root locus with Routh's verdict
 #
-# The gain $k$ in front of one of three loops; the closed-loop poles (red squares) move along the branches,
+# The gain $k$ in front of one of three loops of this lab — Example 17, the loop of the waterbed figure (section 2)
+# and the first motivating plant with its two lags; the closed-loop poles (red squares) move along the branches,
 # computed once per loop. Beside them the closed loop's step response, and Routh's verdict on $a(s) + k\,b(s)$ —
 # the number of sign changes is the number of poles right of the axis.
 
@@ -609,9 +685,10 @@ def locus_case(loop, t_final, label):
             "range": stable_gains(num, den), "label": label}
 
 
+L_waterbed = control.tf([1.0], np.polymul([1.0, 1.0, 0.0], [0.1, 1.0]))
 locus_cases = {
     "Example 17": locus_case(L17, 20.0, "K (s + 1)/(s (s − 1)(s + 6))"),
-    "motor u → φ": locus_case(motor, 0.2, "Kp P(s), DC motor position"),
+    "waterbed loop": locus_case(L_waterbed, 20.0, "k/(s (s + 1)(0.1 s + 1))"),
     "lags (P2/100)": locus_case(P2 / 100.0, 3.0, "k/((s + 1)(0.025 s + 1)²)"),
 }
 
@@ -649,8 +726,9 @@ locus_explorer = widgets.Explorer(
 locus_explorer
 
 # %% [markdown]
-# Try: Example 17 from $k = 5$ to 10 (the pair crosses at $k = 7.5$, $s = \pm j 1.22$); the motor near
-# $k = 212.6$; the lags near $k = 84$ — and compare with the readout of Routh's range. **Pick the gain on the
+# Try: Example 17 from $k = 5$ to 10 (the pair crosses at $k = 7.5$, $s = \pm j 1.22$); the waterbed loop near
+# $k = 11$; the lags near $k = 84$ — and compare with the readout of Routh's range. (The motor of the hands-on
+# session is left to you: the tasks of section 11 find its range by both routes.) **Pick the gain on the
 # locus itself**: press on a branch (or drag along it) and the gain whose closed-loop pole is nearest the
 # pointer is set — press where a branch crosses the imaginary axis and read the critical gain off the slider.
 
@@ -660,10 +738,12 @@ locus_explorer
 # Example 19's loop with a gain $K$ and the damping coefficient $d$ of its lightly damped poles,
 # $L = K \dfrac{0.38 (s^2 + 0.1 s + 0.55)}{s (s + 1)(s^2 + d\,s + 0.5)}$ ($K = 1$, $d = 0.06$ is Example 19).
 # The readouts: gain and phase margin, the stability margin $s_m$ (the red circle around $-1$) and the peak
-# of $|S|$, and the Nyquist count $Z = N + P$.
+# of $|S|$, and the Nyquist count $Z = N + P$. Margins measure the distance of a *stable* loop from instability;
+# for an unstable closed loop $s_m$ and the peak of $|S|$ show "—" and the circle is not drawn.
 
 # %% tags=["nbval-ignore-output"]
 omega_explorer = np.logspace(-2, 2, 2400)
+omega_margin = np.logspace(-2, 2, 400)             # where s_m is searched before it is refined
 jw_explorer = 1j * omega_explorer
 numerator19 = 0.38 * np.array([1.0, 0.1, 0.55])
 
@@ -676,20 +756,23 @@ def nyquist_frame(K, d):
     response = np.polyval(K * numerator19, jw_explorer) / np.polyval(denominator, jw_explorer)
     margins = analysis.loop_margins(loop)
     count = analysis.nyquist_count(loop)
-    s_margin = analysis.stability_margin(response)
     poles = np.roots(np.polyadd(denominator, K * numerator19))
     stability = analysis.stability(poles)
     sensitivity = np.abs(1.0 / (1.0 + response))
+    if stability == "stable":                      # s_m and |S| say how far from instability a stable loop is
+        s_margin, omega_sm = analysis.stability_margin(loop, omega_margin, with_frequency=True)
+    else:                                          # ... and nothing for a loop that is not stable
+        s_margin, omega_sm = float("nan"), float("nan")
     return widgets.Frame(
-        {"frequency": widgets.FrequencyData(omega_explorer, {"L": response}, margins),
+        {"frequency": widgets.FrequencyData(omega_explorer, {"L": response}, margins, stability_margin=s_margin),
          "S": (omega_explorer, 20 * np.log10(sensitivity)),
          "one": (omega_explorer[[0, -1]], [0.0, 0.0])},
         {"closed loop": widgets.verdict_of_stability(stability),
          "gain margin": widgets.fmt(margins.gain_margin_db, "dB"),
          "phase margin": widgets.fmt(margins.phase_margin, "°"),
-         "stability margin s_m": widgets.fmt(s_margin),
-         "peak |S|": widgets.fmt(1.0 / s_margin),
-         "ω at s_m": widgets.fmt(omega_explorer[np.argmin(sensitivity ** -1)], "rad/s"),
+         "stability margin s_m": widgets.fmt(s_margin) if np.isfinite(s_margin) else "—",
+         "peak |S|": widgets.fmt(1.0 / s_margin) if np.isfinite(s_margin) else "—",
+         "ω at s_m": widgets.fmt(omega_sm, "rad/s") if np.isfinite(omega_sm) else "—",
          "Nyquist": f"P = {count.open_loop_unstable}, N = {count.encirclements} → Z = {count.closed_loop_unstable}"},
         banner="" if stability == "stable" else f"{stability.upper()}: −1 encircled {count.encirclements}×")
 
@@ -709,6 +792,10 @@ nyquist_explorer
 # Try: at $K = 1$ lower $d$ from 0.06 to 0.04 — the damping of two plant poles changes a little, and the loop
 # encircles $-1$ and becomes unstable. At $d = 0.06$ the phase margin (70°) and the infinite gain margin gave no
 # warning; $s_m = 0.27$ did. At $d = 0.06$ move $K$ to 2: $s_m$ drops below 0.1, the gain margin stays infinite. Raise $d$ to 0.5 and $s_m$ grows.
+#
+# Now set $d = 0$ (undamped plant poles) and raise $K$ to 10: the closed loop is stable again, with a **negative** gain
+# margin in dB. Such a loop is **conditionally stable**: the Nyquist curve crosses the negative real axis to the left of
+# $-1$, so not raising but *lowering* the gain (by that many dB) makes the loop unstable — as $K = 0.1$ shows.
 
 # %% [markdown]
 # ## 11 Hands-on session 8: P position control of the DC motor
@@ -807,9 +894,9 @@ plt.show()
 lab08.task3(Kp_crit, omega_crit)
 
 # %% [markdown]
-# *Your answer (double-click to edit):* the slide's range is $0 < K_p < 212.585$ — does it agree with yours, and with
-# the gain margin of $L$ at $K_p = 1$? What does the third pole (near $-5000$) do meanwhile, and why is the range
-# much narrower than a first-order look at the motor would suggest?
+# *Your answer (double-click to edit):* do the ranges of Task 2 (Routh) and Task 3 (root locus) agree, and do they
+# agree with the gain margin of $L$ at $K_p = 1$ (`analysis.loop_margins`)? What does the third pole (near $-5000$) do
+# meanwhile, and why is the range much narrower than a first-order look at the motor would suggest?
 
 # %% [markdown]
 # ## Key takeaways
