@@ -4,6 +4,8 @@
 - :mod:`.loop_shaping` — the magnitude optimum for a PI controller
 - :mod:`.state_feedback` — pole placement (Ackermann, Bass–Gura), the prefilter,
   the quadratic cost of a state-feedback gain
+- :mod:`.feedback_linearization` — the elastic joint with gravity made exactly linear by feedback, and
+  its observer with output injection (case study)
 - :mod:`.observer` — the observer gain by duality, the discrete Kalman filter (its loop,
   its steady-state gain) and constant-gain estimators on measured data
 
@@ -12,10 +14,12 @@ A controller takes the control error ``e = r - y`` and returns the plant input
 closes around a plant.
 """
 
+from .feedback_linearization import ArmRun, ElasticArm, arm_response, closed_loop_dynamics
 from .loop_shaping import MagnitudeOptimumPI, magnitude_optimum_pi
 from .observer import KalmanRun, kalman_filter, observer_gain, run_estimator, steady_kalman_gain
 from .pid import pid
 from .state_feedback import bass_gura_toeplitz, place_poles, prefilter, quadratic_cost
 
 __all__ = ["pid", "MagnitudeOptimumPI", "magnitude_optimum_pi", "place_poles", "prefilter", "quadratic_cost",
-           "bass_gura_toeplitz", "observer_gain", "steady_kalman_gain", "kalman_filter", "KalmanRun", "run_estimator"]
+           "bass_gura_toeplitz", "observer_gain", "steady_kalman_gain", "kalman_filter", "KalmanRun", "run_estimator",
+           "ElasticArm", "ArmRun", "arm_response", "closed_loop_dynamics"]

@@ -26,7 +26,7 @@ Modules, by the kind of plant:
 from .. import _threads  # noqa: F401  (one BLAS thread: see course_lib._threads)
 from .electromechanical import dc_motor
 from .hydraulics import hydraulic_cylinder, hydraulic_cylinder_nonlinear
-from .joints import (compliant_joint, elastic_joint, flexible_joint, flexible_joint_velocity,
+from .joints import (compliant_joint, elastic_joint, elastic_joint_gravity, flexible_joint, flexible_joint_velocity,
                      rigid_joint_velocity)
 from .pendulum import pendulum
 from .process import bath_tank, cruise_car
@@ -37,6 +37,7 @@ __all__ = [
     "dc_motor",
     "flexible_joint",
     "elastic_joint",
+    "elastic_joint_gravity",
     "pendulum",
     "compliant_joint",
     "hydraulic_cylinder",

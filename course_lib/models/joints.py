@@ -11,7 +11,7 @@ import numpy as np
 
 from .._validate import nonnegative, positive
 
-__all__ = ["flexible_joint", "elastic_joint", "compliant_joint", "rigid_joint_velocity", "flexible_joint_velocity"]
+__all__ = ["flexible_joint", "elastic_joint", "elastic_joint_gravity", "compliant_joint", "rigid_joint_velocity", "flexible_joint_velocity"]
 
 
 def _two_mass_matrices(
@@ -233,3 +233,56 @@ def flexible_joint_velocity(
         states=["theta_dot", "q_dot", "delta"], inputs=["u"], outputs=["q_dot", "theta_dot"],
         name="flexible_joint_velocity",
     )
+
+
+def elastic_joint_gravity(
+    k: float = 0.8, Bm: float = 0.015, Jm: float = 4e-4, Bl: float = 0.0, Jl: float = 4e-4,
+    M: float = 0.02, l: float = 0.5, g: float = 9.8065,
+) -> control.NonlinearIOSystem:
+    """Nonlinear single-link elastic joint with gravity (report, equations 2.1–2.2).
+
+    ``Jl theta_l'' + Bl theta_l' + M g l sin(theta_l) + k (theta_l - theta_m) = 0`` (link) and
+    ``Jm theta_m'' + Bm theta_m' - k (theta_l - theta_m) = u`` (motor). The angle
+    ``theta_l = 0`` is the link hanging down. All quantities are those seen at the
+    motor shaft; ``M`` is the mass whose gravitational torque ``M g l sin(theta_l)``
+    acts there (the report takes M = 0.02 kg for a 2 kg link behind a 100:1 gear).
+    With ``M = 0`` it is :func:`elastic_joint`.
+
+    Parameters
+    ----------
+    k, Bm, Jm, Bl, Jl : float, optional
+        As in :func:`elastic_joint` (N m/rad, N m s/rad, kg m^2).
+    M : float, optional
+        Link mass in kg (>= 0).
+    l : float, optional
+        Distance of the centre of mass from the axis in m (>= 0).
+    g : float, optional
+        Gravitational acceleration in m/s^2 (>= 0).
+
+    Returns
+    -------
+    control.NonlinearIOSystem
+        States ``(theta_l, theta_l_dot, theta_m, theta_m_dot)`` (rad, rad/s); input
+        ``u`` (motor torque, N m); output ``theta_l`` (rad). Equilibria with
+        ``u = 0``: ``theta_l = theta_m = n pi`` (hanging down for even ``n``).
+    """
+    k = positive("k (joint stiffness)", k, "in N m/rad")
+    Bm = nonnegative("Bm (motor damping)", Bm, "in N m s/rad")
+    Jm = positive("Jm (motor inertia)", Jm, "in kg m^2")
+    Bl = nonnegative("Bl (link damping)", Bl, "in N m s/rad")
+    Jl = positive("Jl (link inertia)", Jl, "in kg m^2")
+    mgl = nonnegative("M (link mass)", M, "in kg") * nonnegative("l (distance of the centre of mass)", l, "in m") \
+        * nonnegative("g (gravitational acceleration)", g, "in m/s^2")
+
+    def dynamics(t, x, u, params):
+        spring = k * (x[0] - x[2])
+        return np.array([
+            x[1],
+            (-mgl * np.sin(x[0]) - Bl * x[1] - spring) / Jl,
+            x[3],
+            (spring - Bm * x[3] + u[0]) / Jm,
+        ])
+
+    return control.nlsys(
+        dynamics, lambda t, x, u, params: x[:1], states=["theta_l", "theta_l_dot", "theta_m", "theta_m_dot"],
+        inputs=["u"], outputs=["theta_l"], name="elastic_joint_gravity")
