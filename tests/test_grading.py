@@ -38,7 +38,7 @@ from course_lib.grading.solutions import SolutionMarkerError, find_solution_regi
 
 REPO = Path(__file__).resolve().parents[1]
 LAB = Path(__file__).parent / "fixtures" / "grading" / "99_grading_fixture.ipynb"
-REAL_LABS = sorted((REPO / "labs").glob("[0-9][0-9]_*.ipynb"))
+REAL_LABS = sorted([*(REPO / "labs").glob("[0-9][0-9]_*.ipynb"), *(REPO / "labs" / "case-study").glob("*.ipynb")])
 IDS = ["99.task1", "99.task2", "99.task3"]
 CELL_TIMEOUT = 3  # seconds; every cell of the fixture takes milliseconds
 

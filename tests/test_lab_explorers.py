@@ -19,7 +19,8 @@ import nbformat
 import pytest
 
 LABS = Path(__file__).resolve().parents[1] / "labs"
-SOURCES = sorted(p for p in LABS.rglob("[0-9][0-9]_*.py") if ".ipynb_checkpoints" not in p.parts)
+SOURCES = sorted(p for p in [*LABS.rglob("[0-9][0-9]_*.py"), *(LABS / "case-study").glob("*.py")]
+                 if ".ipynb_checkpoints" not in p.parts)
 
 PROBE = r'''
 import contextlib, io, json, warnings

@@ -70,14 +70,14 @@ def test_exercises_and_checks_are_well_formed(notebook):
             exercises[cell.metadata["exercise"]] = index
         if "check" in tags:
             grade = cell.metadata["grade"]
-            assert re.fullmatch(r"\d\d\.[\w-]+", grade["id"]) and grade["points"] > 0
+            assert re.fullmatch(r"(\d\d|cs)\.[\w-]+", grade["id"]) and grade["points"] > 0
             assert grade["id"] not in checks, f"grade id {grade['id']} used twice"
             checks[grade["id"]] = index
             assert any(out.output_type == "stream" and out.text.startswith("✅") for out in cell.outputs), \
                 f"the instructor's check {grade['id']} does not pass"
     assert exercises.keys() == checks.keys(), "every exercise needs exactly one check cell and vice versa"
     assert all(exercises[key] < checks[key] for key in exercises), "a check cell must follow its exercise"
-    lab = notebook.name[:2]
+    lab = "cs" if notebook.parent.name == "case-study" else notebook.name[:2]   # the case study: cs.taskK
     assert all(key.startswith(lab + ".") for key in checks), f"grade ids must start with {lab}."
 
 

@@ -1,0 +1,176 @@
+"""Checks of the case study "Control of a single-link elastic-joint robot arm".
+
+Task 1: the critical PD gain for feedback of the link position (base parameters, T_d = 5 ms).
+Task 2: an LQR (or any state-feedback) gain for a new arm (k = 2 N m/rad, J_l = 8e-4 kg m^2)
+whose step response rises (10-90 %) within 0.05 s with the torque within 2 N m.
+Task 3: observer poles that keep the link response under a 0.05 rad measurement error within
+0.015 rad of the response with the true states (the report's LQR design, base parameters).
+
+References are computed from :func:`course_lib.models.elastic_joint` with the task's values.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg
+
+from .. import analysis, design, models, sim
+from . import Check, CheckFailed, as_number
+
+__all__ = ["TASK", "CaseStudyTask", "critical_gain", "task1", "task2", "task3", "observer_deviation"]
+
+
+@dataclass(frozen=True)
+class CaseStudyTask:
+    """The values of the case study's exercises (SI units)."""
+
+    Td: float = 0.005
+    base: dict = field(default_factory=lambda: dict(k=0.8, Bm=0.015, Jm=4e-4, Bl=0.0, Jl=4e-4))
+    new_arm: dict = field(default_factory=lambda: dict(k=2.0, Bm=0.015, Jm=4e-4, Bl=0.0, Jl=8e-4))
+    rise_time: float = 0.05
+    torque_limit: float = 2.0
+    error: float = 0.05
+    deviation: float = 0.015
+    Q: tuple = (100.0, 0.1, 100.0, 0.1)
+    R: float = 100.0
+
+
+TASK = CaseStudyTask()
+
+
+def _characteristic(Kp: float, Td: float, feedback: str, k, Bm, Jm, Bl, Jl) -> np.ndarray:
+    """Closed-loop characteristic polynomial of PD control ``Kp (1 + Td s)`` on the link or motor angle."""
+    open_loop = np.polysub(np.polymul([Jm, Bm, k], [Jl, Bl, k]), [k * k])
+    numerator = [k] if feedback == "link" else [Jl, Bl, k]
+    return np.polyadd(open_loop, Kp * np.polymul([Td, 1.0], numerator))
+
+
+def critical_gain(Td: float = TASK.Td, feedback: str = "link", **parameters) -> float:
+    """The smallest Kp > 0 at which PD control with feedback of the link angle becomes unstable (bisection)."""
+    values = dict(TASK.base, **parameters)
+    low, high = 0.0, 1.0
+    while analysis.is_stable(np.roots(_characteristic(high, Td, feedback, **values))):
+        low, high = high, 2.0 * high
+        if high > 1e6:
+            return float("inf")
+    for _ in range(80):
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if analysis.is_stable(np.roots(_characteristic(middle, Td, feedback, **values))) \
+            else (low, middle)
+    return 0.5 * (low + high)
+
+
+def task1(Kp_critical) -> None:
+    """Task 1: the critical gain of PD control with feedback of the link position."""
+    with Check("Task 1 (critical gain, link-position feedback)") as check:
+        value = as_number("Kp_critical", Kp_critical)
+        exact = critical_gain()
+        p = TASK.base
+        approximation = (p["Jl"] / p["Jm"] * p["Bm"] + p["Jm"] / p["Jl"] * p["Bl"]) / TASK.Td
+        if np.isclose(value, approximation, rtol=1e-3):
+            raise CheckFailed("that is the approximation (3.5), which drops B_m B_l against k (J_m + J_l) and "
+                              "uses the second Hurwitz condition only: the third condition is the binding one.")
+        check.require(value > 0, "a critical gain is positive: the loop is stable for small Kp > 0.")
+        check.require(np.isclose(value, exact, rtol=2e-3),
+                      "at this gain the closed loop is not on the stability boundary: find where the Routh "
+                      "conditions a1 a2 - a0 a3 > 0 and a1 a2 a3 - a1² a4 - a0 a3² > 0 first fail, with "
+                      "a3 = k (B_m + B_l + Kp T_d) and a4 = k Kp.")
+        check.passed(f"Kp = {value:.4g}: a pair of closed-loop poles on the imaginary axis")
+
+
+def _state_feedback(A, B, K):
+    K = np.real_if_close(np.asarray(K, dtype=complex if np.iscomplexobj(K) else float)).astype(float).reshape(-1)
+    if K.size != 4:
+        raise CheckFailed(f"K should have four gains (one per state θ_l, θ_l', θ_m, θ_m'), got {K.size}.")
+    return K.reshape(1, 4)
+
+
+def _step(A, B, K, t):
+    """Link angle and torque of the step r = 1 under ``u = -K x + (K1 + K3) r``."""
+    A_cl, V = A - B @ K, K[0, 0] + K[0, 2]
+    C = np.vstack([[1.0, 0.0, 0.0, 0.0], -K])
+    out = sim.simulate(A_cl, B * V, C, [[0.0], [V]], t, np.ones(t.size))
+    return out[0], out[1]
+
+
+def task2(K) -> None:
+    """Task 2: a state-feedback gain for the new arm: rise time and torque limit."""
+    with Check("Task 2 (LQR design under a torque limit)") as check:
+        plant = models.elastic_joint(**TASK.new_arm)
+        A, B = plant.A, plant.B
+        K = _state_feedback(A, B, K)
+        poles = np.linalg.eigvals(A - B @ K)
+        if not analysis.is_stable(poles):
+            if analysis.is_stable(np.linalg.eigvals(A + B @ K)):
+                raise CheckFailed("with u = -K x this gain makes the loop unstable, with u = +K x stable: "
+                                  "the sign convention of K is u = -K x (K = R⁻¹ Bᵀ S).")
+            raise CheckFailed(f"the closed loop is unstable (poles {analysis.format_poles(poles)}): "
+                              "did you use the new arm's matrices (k = 2, J_l = 8e-4)?")
+        t = sim.time_grid(1.0, 4001)
+        y, u = _step(A, B, K, t)
+        metrics = analysis.step_metrics(t, y, 1.0)
+        peak = float(np.max(np.abs(u)))
+        check.require(peak <= TASK.torque_limit * 1.001,
+                      f"the torque reaches {peak:.3g} N m at the step (u(0) = K1 + K3): weight the input more "
+                      "(a larger R) or the positions less.")
+        check.require(metrics.rise_time <= TASK.rise_time,
+                      f"the rise time (10–90 %) is {metrics.rise_time:.3g} s, too slow: weight the positions "
+                      "more (or R less), within the torque limit.")
+        check.passed(f"rise time {metrics.rise_time:.3g} s, torque at most {peak:.3g} N m, "
+                     f"poles {analysis.format_poles(poles)}")
+
+
+def _lqr(A, B):
+    S = scipy.linalg.solve_continuous_are(A, B, np.diag(TASK.Q), np.array([[TASK.R]]))
+    return B.T @ S / TASK.R
+
+
+def observer_deviation(observer_poles) -> float:
+    """Largest |θ_l| difference (rad) between the loop on the observer's estimate and the loop on the true state."""
+    plant = models.elastic_joint(**TASK.base)
+    A, B, C = plant.A, plant.B, plant.C
+    K = _lqr(A, B)
+    L = design.observer_gain(A, C, observer_poles)
+    t = sim.time_grid(0.4, 4001)
+    error0 = np.array([TASK.error, 0.0, TASK.error, 0.0])
+    A_error = A - L @ C
+    # x' = (A - B K) x + B K e + B V r with e' = (A - L C) e: one linear system of eight states
+    big = np.block([[A - B @ K, B @ K], [np.zeros((4, 4)), A_error]])
+    V = K[0, 0] + K[0, 2]
+    inputs = np.vstack([B * V, np.zeros((4, 1))])
+    with_error = sim.simulate(big, inputs, np.eye(8)[:1], [[0.0]], t, np.ones(t.size),
+                              x0=np.concatenate([np.zeros(4), error0]))[0]
+    without = sim.simulate(big, inputs, np.eye(8)[:1], [[0.0]], t, np.ones(t.size))[0]
+    return float(np.max(np.abs(with_error - without)))
+
+
+@functools.lru_cache(maxsize=1)
+def _best_location() -> float:
+    """The common location of the four observer poles with the smallest deviation (a scan)."""
+    locations = -np.logspace(np.log10(50.0), np.log10(500.0), 40)
+    return float(locations[np.argmin([observer_deviation([p] * 4) for p in locations])])
+
+
+def task3(observer_poles) -> None:
+    """Task 3: observer poles that keep the response within the bound under the measurement error."""
+    with Check("Task 3 (observer poles and a measurement error)") as check:
+        poles = np.atleast_1d(np.asarray(observer_poles, dtype=complex))
+        if poles.size == 1:
+            poles = np.repeat(poles, 4)
+        check.require(poles.size == 4, f"give the four observer poles (or one for all four), got {poles.size}.")
+        check.require(np.all(poles.real < 0), "observer poles must lie in the left half plane, or the estimate "
+                                              "runs away from the state.")
+        check.require(np.allclose(np.sort_complex(poles), np.sort_complex(np.conj(poles))),
+                      "complex observer poles come with their conjugates.")
+        deviation = observer_deviation(poles)
+        if deviation > TASK.deviation:
+            direction = ("further left: the estimate converges too slowly" if np.mean(poles.real) > _best_location()
+                         else
+                         "less far left: a fast observer closes the position error with a burst in the velocity "
+                         "estimates, and the torque follows it (peaking)")
+            raise CheckFailed(f"the link angle deviates by {deviation:.3g} rad from the response with the true "
+                              f"states; move the observer poles {direction}.")
+        check.passed(f"largest deviation {deviation:.3g} rad ≤ {TASK.deviation:g} rad")

@@ -1,0 +1,656 @@
+# ---
+# jupyter:
+#   jupytext:
+#     cell_metadata_filter: tags,grade,exercise,-all
+#     notebook_metadata_filter: kernelspec,jupytext,-jupytext.text_representation.jupytext_version
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#       format_version: '1.3'
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %% [markdown]
+# # Case study — Control of a single-link elastic-joint robot arm
+#
+# *Feedback control systems for mechatronics and robotics*: the report on the single-link elastic joint,
+# reproduced in Python. It draws on every lab: modeling, PD control and the root locus, Routh, state
+# space, LQR, observers and nonlinear control.
+#
+# **After this case study you can**
+#
+# - write the elastic joint, linear and with gravity, and say what its poles and zeros do with the stiffness
+#   $k$, the link inertia $J_l$ and the link damping $B_l$;
+# - find the stability boundary of PD control with link-position feedback (exactly, by Routh) and see why
+#   the joint's compliance limits a PD loop's speed;
+# - design LQR state feedback and an observer for it, and read gains, poles, rise times and torques;
+# - make the nonlinear arm exactly linear by feedback linearization and estimate its state with a nonlinear
+#   observer, and split it into slow and fast parts by singular perturbation;
+# - check every number the report states against what its equations give.
+#
+# Times are read the report's way: the **rise time** from 10 % to 90 % of the step and the **settling
+# time** in a **5 % band** (the report's figures reproduce with that band, not with the 2 % of the labs).
+
+# %%
+import control
+import matplotlib.pyplot as plt
+import numpy as np
+import scipy.linalg
+import sympy as sp
+
+import course_lib
+from course_lib import analysis, design, models, plots, sim, widgets
+from course_lib.checks import case_study
+
+course_lib.require("0.1")
+plots.use_course_style()
+# %matplotlib inline
+
+BASE = dict(k=0.8, Bm=0.015, Jm=4e-4, Bl=0.0, Jl=4e-4)           # report, section 3.2 (Good/Sweet)
+SETS = {"base": BASE, "k = 4": dict(BASE, k=4.0), "J_l = 0.0012": dict(BASE, Jl=0.0012),
+        "B_l = 0.015": dict(BASE, Bl=0.015)}
+TD = 0.005                                                        # s, the derivative time of all PD runs
+
+
+def metrics(t, y):
+    """Rise time 10-90 % and settling time in a 5 % band (the report's), overshoot in %."""
+    m = analysis.step_metrics(t, y, 1.0, settling_band=0.05)
+    return m.rise_time, m.settling_time, m.overshoot
+
+
+# %% [markdown]
+# ## 2 The model
+#
+# Link and motor joined by a spring $k$ (the joint's compliance), damping $B_l$, $B_m$ on each side
+# (report 2.1–2.4):
+#
+# $$J_l \ddot\theta_l + B_l \dot\theta_l + M g l \sin\theta_l + k(\theta_l - \theta_m) = 0, \qquad
+# J_m \ddot\theta_m + B_m \dot\theta_m - k(\theta_l - \theta_m) = u .$$
+#
+# Without gravity this is `models.elastic_joint`, states $(\theta_l, \dot\theta_l, \theta_m, \dot\theta_m)$,
+# output $\theta_l$; with gravity `models.elastic_joint_gravity`. (The report's 2.2 leaves out $B_m\dot\theta_m$;
+# its simulation listings keep it, and so do we.) Its equilibria without torque are
+# $\theta_l = \theta_m = n\pi$; linearized at the hanging position the gravity adds $Mgl$ to the link's
+# stiffness — which is why the report designs on the model without gravity and cancels the
+# gravity exactly in section 5 rather than linearizing.
+
+# %%
+joint = models.elastic_joint(**BASE)
+arm = models.elastic_joint_gravity(**BASE, M=0.02, l=0.5)
+hanging = arm.linearize(np.zeros(4), [0.0])
+print("A =", (np.round(joint.A, 1) + 0.0).tolist())
+print("open-loop poles:", analysis.format_poles(joint.poles()))
+print("linearized with gravity minus linear A:", (np.round(hanging.A - joint.A, 2) + 0.0).tolist())
+
+# %% [markdown]
+# ## 3 Classical design: PD control
+#
+# The controller $K_p(1 + T_d s)$ acts on the error $\theta^* - \theta_m$ (motor feedback, Figure 3.1) or
+# $\theta^* - \theta_l$ (link feedback, Figure 3.5). With
+# $\Delta(s) = (J_m s^2 + B_m s + k)(J_l s^2 + B_l s + k) - k^2$ the open loops are (3.1), (3.4)
+#
+# $$G_{om}(s) = K_p (1 + T_d s)\,\frac{J_l s^2 + B_l s + k}{\Delta(s)}, \qquad
+# G_{ol}(s) = K_p (1 + T_d s)\,\frac{k}{\Delta(s)} .$$
+#
+# $\Delta(s) = s\,(\dots)$: poles at $0$, a complex pair and a real pole; $G_{om}$ has the zeros
+# $-1/T_d = -200$ and $s = -B_l/(2J_l) \pm j\sqrt{k/J_l - (B_l/2J_l)^2}$ (3.3), $G_{ol}$ only $-200$.
+
+# %%
+def pd_open_loop(fb, k, Bm, Jm, Bl, Jl, Td=TD):
+    """Numerator and denominator of G_om / Kp or G_ol / Kp."""
+    delta = np.polysub(np.polymul([Jm, Bm, k], [Jl, Bl, k]), [k * k])
+    numerator = np.polymul([Td, 1.0], [Jl, Bl, k] if fb == "motor" else [k])
+    return numerator, delta
+
+
+for name, p in SETS.items():
+    num_m, den = pd_open_loop("motor", **p)
+    print(f"{name:>13}: poles {analysis.format_poles(np.roots(den))};  zeros of G_om "
+          f"{analysis.format_poles(np.roots(num_m))}")
+
+# %% [markdown]
+# A stiffer joint moves the complex pair and the complex zeros up (the outer branches of the locus go to
+# higher frequencies), the real pole right; link damping moves everything left. The root loci
+# (Figures 3.9, 3.10) and the frequency responses (3.7, 3.8) of the base case:
+
+# %%
+def pd_loop_ss(fb, p, Td=TD):
+    """The open loop G/Kp as a state-space model (for the root locus)."""
+    num, den = pd_open_loop(fb, **p, Td=Td)
+    return control.ss(control.tf(num, den))
+
+
+fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
+for ax, fb in zip(axes[:2], ["motor", "link"]):
+    locus = analysis.root_locus(pd_loop_ss(fb, BASE), gains=np.concatenate([[0], np.logspace(-3, 1.5, 400)]))
+    ax.plot(locus.branches.real, locus.branches.imag, lw=1.2)
+    ax.plot(np.roots(pd_open_loop(fb, **BASE)[1]).real, np.roots(pd_open_loop(fb, **BASE)[1]).imag, "kx")
+    ax.set(xlim=(-120, 20), ylim=(-100, 100), title=f"root locus, {fb} feedback", xlabel="Re s", ylabel="Im s")
+    ax.axvline(0, color="0.5", lw=0.8)
+f = np.logspace(0, 2, 2000)
+peaks = {}
+for fb in ["motor", "link"]:
+    num, den = pd_open_loop(fb, **BASE, Td=0.0)
+    magnitude = np.abs(np.polyval(num, 2j * np.pi * f) / np.polyval(den, 2j * np.pi * f))
+    axes[2].loglog(f, magnitude, label=f"{fb} feedback")
+    peaks[fb] = f[np.argmax(magnitude * (f > 3))]
+axes[2].set(xlabel="frequency f in Hz", ylabel="|G / Kp| without T_d", title="frequency responses")
+axes[2].legend()
+plt.tight_layout()
+plt.show()
+print(f"resonance peaks: motor feedback {peaks['motor']:.3g} Hz (report 9.87), "
+      f"link feedback {peaks['link']:.3g} Hz (report 9.07)")
+
+# %% [markdown]
+# The motor-feedback peak is the resonance $\sqrt{k(J_m + J_l)/(J_m J_l)}/2\pi = 10.1$ Hz minus damping; our
+# numbers read the maxima of $|G|$ itself and differ slightly from the report's (read from a plot).
+#
+# ### 3.1 The stability boundary (Appendix I)
+#
+# With link feedback the characteristic polynomial is $a_0 s^4 + a_1 s^3 + a_2 s^2 + a_3 s + a_4$ with
+# $a_0 = J_m J_l$, $a_1 = B_m J_l + B_l J_m$, $a_2 = k(J_m + J_l) + B_m B_l$, $a_3 = k(B_m + B_l + K_p T_d)$,
+# $a_4 = k K_p$. Hurwitz: all $a_i > 0$; $a_1 a_2 - a_0 a_3 > 0$; $a_1 a_2 a_3 - a_1^2 a_4 - a_0 a_3^2 > 0$.
+# The second alone gives the report's approximation (3.5) for $k(J_m + J_l) \gg B_m B_l$,
+# $K_p < \frac{1}{T_d}\big(\frac{J_l}{J_m} B_m + \frac{J_m}{J_l} B_l\big)$. Solving the **third** condition
+# exactly (a quadratic in $K_p$):
+
+# %%
+Kp, k_, Bm_, Jm_, Bl_, Jl_, Td_ = sp.symbols("K_p k B_m J_m B_l J_l T_d", positive=True)
+a0, a1, a2 = Jm_ * Jl_, Bm_ * Jl_ + Bl_ * Jm_, k_ * (Jm_ + Jl_) + Bm_ * Bl_
+a3, a4 = k_ * (Bm_ + Bl_ + Kp * Td_), k_ * Kp
+values = {k_: 0.8, Bm_: 0.015, Jm_: 4e-4, Bl_: 0, Jl_: 4e-4, Td_: TD}
+second = sp.solve(sp.Eq((a1 * a2 - a0 * a3).subs(values), 0), Kp)
+third = [r for r in sp.solve(sp.Eq((a1 * a2 * a3 - a1**2 * a4 - a0 * a3**2).subs(values), 0), Kp) if r > 0]
+approximation = (4e-4 / 4e-4 * 0.015 + 0) / TD
+print(f"second condition: Kp < {float(second[0]):.4g};  third condition: Kp < {float(min(third)):.4g};  "
+      f"approximation (3.5): {approximation:.4g}")
+print(f"critical gain by the closed-loop poles: {case_study.critical_gain():.4g}")
+print("poles at Kp = 0.75:", analysis.format_poles(np.roots(np.polyadd(pd_open_loop("link", **BASE)[1],
+                                                                         0.75 * pd_open_loop("link", **BASE)[0]))))
+
+# %% [markdown]
+# **Where the report goes wrong.** The appendix concludes that the third condition reduces to the same
+# approximate bound (1.17) = (1.6) and that the exact boundary is always above it. The equations say
+# otherwise for these parameters: the third condition binds at $K_p = 0.75$ (a pair on the imaginary axis at
+# $\pm j50$, i.e. 8 Hz), four times below the approximation's $3$. Figure I.1 against the stiffness:
+
+# %%
+stiffness = np.logspace(-1, 1.5, 60)
+exact = [case_study.critical_gain(k=k) for k in stiffness]
+exact_damped = [case_study.critical_gain(k=k, Bl=0.015) for k in stiffness]
+fig, ax = plt.subplots(figsize=(6, 3.2))
+ax.loglog(stiffness, exact, label="exact, B_l = 0")
+ax.loglog(stiffness, exact_damped, label="exact, B_l = 0.015")
+ax.axhline(approximation, ls="--", color="0.4", label="approximation (3.5), B_l = 0")
+ax.axhline((0.015 + 0.015) / TD, ls=":", color="0.4", label="approximation (3.5), B_l = 0.015")
+ax.set(xlabel="stiffness k in N m/rad", ylabel="critical gain Kp", title="stability boundary, link feedback")
+ax.legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
+# ### 3.2 Simulations: the trade-offs gain–stiffness, gain–inertia, gain–damping
+#
+# Step $\theta^*$: 0 → 1 rad, $T_d = 5$ ms, the gains the report found "without overshoot":
+
+# %%
+def pd_step(fb, Kp, p, t, Td=TD):
+    """Link angle of the PD loop (derivative on the error) for a unit step, and the closed-loop poles.
+
+    With either feedback r -> theta_l is Kp (1 + Td s) k / (Delta(s) + Kp N(s)), N the open loop's numerator.
+    """
+    num, den = pd_open_loop(fb, **p, Td=Td)
+    characteristic = np.polyadd(den, Kp * num)
+    closed = control.ss(control.tf(Kp * p["k"] * np.array([Td, 1.0]), characteristic))
+    y = sim.simulate(closed.A, closed.B, closed.C, closed.D, t, np.ones(t.size))[0]
+    return y, np.roots(characteristic)
+
+
+t_pd = sim.time_grid(1.5, 6001)
+cases = [("base", "link", 0.105, (0.219, 0.312)), ("k = 4", "link", 0.105, (0.232, 0.316)),
+         ("J_l = 0.0012", "link", 0.105, (None, None)), ("J_l = 0.0012", "link", 0.045, (0.527, 0.75)),
+         ("B_l = 0.015", "link", 0.35, (0.121, 0.182)), ("B_l = 0.015", "motor", 0.5, (0.11, 0.164))]
+pd_results = {}
+for name, fb, gain, report in cases:
+    y, poles = pd_step(fb, gain, SETS[name], t_pd)
+    tr, ts, os_ = metrics(t_pd, y)
+    pd_results[(name, fb, gain)] = (tr, ts, os_, poles)
+    print(f"{name:>13} {fb:>5} Kp = {gain:<5}: Tr {tr:.3g} s, Ts(5 %) {ts:.3g} s, overshoot {os_:.2g} %"
+          + (f"   (report {report[0]}, {report[1]})" if report[0] else "   (report: overshoot 8.3 %)"))
+print("poles, base Kp = 0.105:", analysis.format_poles(pd_results[("base", "link", 0.105)][3]),
+      "(report −10.73 ± 5.83j [5.89 in the issue], −8.02 ± 58.67j)")
+
+# %% [markdown]
+# With $J_l = 0.0012$ at $K_p = 0.105$ we find about 10 % overshoot where the report reads 8.3 % from its
+# plot. A larger link inertia needs a smaller gain; link damping allows a larger one; a stiffer joint
+# does **not** allow a larger gain (the boundary above hardly depends on $k$).
+#
+# ## 4 State-space design
+#
+# $\dot x = A x + B u$, $y = C x$ with the matrices (4.6). Controllability and observability (4.7), (4.8):
+# $\det Q_c = k^2/(J_m^4 J_l^2)$ and $\det Q_o = k^2/J_l^2$, never zero for $k > 0$.
+
+# %%
+A, B, C = joint.A, joint.B, joint.C
+Qc = np.hstack([B, A @ B, A @ A @ B, A @ A @ A @ B])
+Qo = np.vstack([C, C @ A, C @ A @ A, C @ A @ A @ A])
+print(f"det Qc = {np.linalg.det(Qc):.4g} (k²/(Jm⁴ Jl²) = {0.8**2 / (4e-4**4 * 4e-4**2):.4g}),  "
+      f"det Qo = {np.linalg.det(Qo):.4g} (k²/Jl² = {0.8**2 / 4e-4**2:.4g})")
+
+# %% [markdown]
+# **Pole placement, all four poles at −80** (the Simnon listing STAFEEDB), $u = -K x + (K_1 + K_3)\,r$ so
+# that the link settles at $r$:
+
+# %%
+t_ss = sim.time_grid(0.4, 4001)
+
+
+def state_step(p, K, t=t_ss):
+    """Link angle, motor angle and torque for r = 1 under u = -K x + (K1 + K3) r."""
+    plant = models.elastic_joint(**p)
+    V = K[0, 0] + K[0, 2]
+    out = sim.simulate(plant.A - plant.B @ K, plant.B * V, np.vstack([np.eye(4)[[0, 2]], -K]),
+                       [[0.0], [0.0], [V]], t, np.ones(t.size))
+    return out[0], out[1], out[2]
+
+
+K80 = design.place_poles(A, B, [-80.0] * 4)
+y80, m80, u80 = state_step(BASE, K80)
+tr80, ts80, _ = metrics(t_ss, y80)
+print("K =", (np.round(K80, 4) + 0.0).tolist())
+print(f"Tr {tr80:.3g} s (report 0.061), Ts {ts80:.3g} s (report unreadable), u(0) = {u80[0]:.3g} N m (report 7.5)")
+
+# %% [markdown]
+# The torque at the step is $K_1 + K_3 = 8.19$ N m; the report reads 7.5 N m off its figure (its
+# listing clips at ±9 N m, so no clipping explains it).
+#
+# **LQR** (4.14)–(4.16): $K = R^{-1} B^T S$ with $S$ from the Riccati equation. The four parameter sets
+# with the report's weights:
+
+# %%
+WEIGHTS = {"base": ([100, 0.1, 100, 0.1], 100), "k = 4": ([100, 0.1, 100, 0.1], 200),
+           "J_l = 0.0012": ([100, 0.3, 100, 0.2], 300), "B_l = 0.015": ([100, 0.3, 200, 0.1], 150)}
+
+
+def lqr_gain(p, q, R):
+    plant = models.elastic_joint(**p)
+    S = scipy.linalg.solve_continuous_are(plant.A, plant.B, np.diag(q), np.array([[R]]))
+    return plant.B.T @ S / R
+
+
+lqr_results = {}
+for name, (q, R) in WEIGHTS.items():
+    K = lqr_gain(SETS[name], q, R)
+    y, m, u = state_step(SETS[name], K)
+    tr, ts, _ = metrics(t_ss, y)
+    poles = np.linalg.eigvals(models.elastic_joint(**SETS[name]).A - models.elastic_joint(**SETS[name]).B @ K)
+    lqr_results[name] = (K, poles, tr, ts, np.max(np.abs(u)), np.max(np.abs(y - m)))
+    print(f"{name:>13}: K = {(np.round(K[0], 6) + 0.0).tolist()}\n{'':15}poles {analysis.format_poles(poles)}; "
+          f"Tr {tr:.3g} s, Ts {ts:.3g} s, |u| ≤ {np.max(np.abs(u)):.3g} N m, max |θ_l − θ_m| {np.max(np.abs(y - m)):.2g} rad")
+
+# %% [markdown]
+# Every gain and pole of the report reproduces, with three reading issues: the base gain printed "−0*69037"
+# is −0.696037 (as in the observer listing), "150167" for $k = 4$ is 1.50167, and for $B_l = 0.015$ the first
+# gain is **+0.0725941**, not −0.0725941 (with the minus sign the poles are not the stated ones). The base
+# torque peaks at 1.41 N m (the report: "below 1.4").
+#
+# **Observer** (4.17)–(4.21), all poles at −200, and a 0.05 rad error in the initial link (and motor)
+# position: the true arm starts at rest at 0, the observer at 0.05 rad.
+
+# %%
+K_base = lqr_results["base"][0]
+L_obs = design.observer_gain(A, C, [-200.0] * 4)
+print("observer gain L =", (np.round(L_obs[:, 0], 1) + 0.0).tolist())
+big = np.block([[A - B @ K_base, B @ K_base], [np.zeros((4, 4)), A - L_obs @ C]])
+V_base = K_base[0, 0] + K_base[0, 2]
+drive = np.vstack([B * V_base, np.zeros((4, 1))])
+error0 = np.array([-0.05, 0.0, -0.05, 0.0])                    # e = x - x_hat at t = 0
+y_obs = sim.simulate(big, drive, np.eye(8)[:1], [[0.0]], t_ss, np.ones(t_ss.size),
+                     x0=np.concatenate([np.zeros(4), error0]))[0]
+tr_o, ts_o, _ = metrics(t_ss, y_obs)
+tr_t, ts_t, _ = metrics(t_ss, state_step(BASE, K_base)[0])
+print(f"estimated states: Tr {tr_o:.3g} s, Ts {ts_o:.3g} s (report 0.048, 0.088); "
+      f"true states: Tr {tr_t:.3g} s, Ts {ts_t:.3g} s (report 0.052, 0.088)")
+
+# %% [markdown]
+# ## 5 Nonlinear control
+#
+# **Feedback linearization.** With $f$, $g$ of (5.4), the vector fields $g, \mathrm{ad}_f g, \mathrm{ad}_f^2 g,
+# \mathrm{ad}_f^3 g$ are independent and $\{g, \mathrm{ad}_f g, \mathrm{ad}_f^2 g\}$ is involutive (constant
+# vector fields), so the arm is feedback linearizable (Su). Computed symbolically:
+
+# %%
+x1, x2, x3, x4, M_, g_, l_ = sp.symbols("x1 x2 x3 x4 M g l")
+X = sp.Matrix([x1, x2, x3, x4])
+f_vec = sp.Matrix([x2, (-M_ * g_ * l_ * sp.sin(x1) - Bl_ * x2 - k_ * (x1 - x3)) / Jl_, x4,
+                   (k_ * (x1 - x3) - Bm_ * x4) / Jm_])
+g_vec = sp.Matrix([0, 0, 0, 1 / Jm_])
+fields = [g_vec]
+for _ in range(3):
+    previous = fields[-1]
+    fields.append(sp.simplify(previous.jacobian(X) * f_vec - f_vec.jacobian(X) * previous))   # ad_f
+D = sp.Matrix.hstack(*fields)
+print("det[g, ad_f g, ad_f² g, ad_f³ g] =", sp.factor(sp.simplify(D.det())))
+print("ad_f g, ad_f² g constant:", all(not field.free_symbols & {x1, x2, x3, x4} for field in fields[:3]))
+
+# %% [markdown]
+# $T(x) = (x_1, x_2, \ddot\theta_l, \dddot\theta_l)$ (5.29) turns the arm into four integrators with
+# $\dot z_4 = a(x) + u/\beta$, $\beta = J_l J_m / k$; the law $u = \beta(v - a(x))$ with
+# $v = \alpha_4 (r - z_1) - \alpha_3 z_2 - \alpha_2 z_3 - \alpha_1 z_4$ and the $\alpha_i$ of the LQR
+# poles gives the linear design's response exactly. The **nonlinear observer** injects the output:
+# $\dot{\hat x} = A\hat x + b u + \phi(y) + G(y - C\hat x)$, $\phi(y) = (0, -Mgl\sin y/J_l, 0, 0)$, so
+# $\dot e = (A - GC)e$ exactly (5.45). `design.ElasticArm` holds $T$, $a$, $\phi$; `design.arm_response`
+# integrates the loop (tested against `solve_ivp`).
+#
+# **The mass.** The report takes $M = 2$ kg at $l = 0.5$ m and says that "after reflection through a
+# 100:1 gear" it is 0.02 kg. A torque reflects with the ratio, an inertia with its square: the link's
+# $Ml^2 = 0.5$ kg m² is $5\cdot10^{-5}$ kg m² at the motor, while 0.02 kg keeps the gravity torque
+# $Mgl/100 = 0.098$ N m. The report's number is the gravity torque's reflection (and its sine is taken of
+# the motor-side angle, as if the gear were 1:1). We keep $M = 0.02$ kg, $Mgl = 0.098$ N m, as its listing does.
+
+# %%
+arm_params = design.ElasticArm(**BASE, M=0.02, l=0.5)
+alpha = np.real(np.poly(lqr_results["base"][1]))
+G_arm = L_obs[:, 0]
+t_nl = sim.time_grid(0.3, 601)
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.3))
+for error, style in [(0.0, "-"), (0.05, "--")]:
+    e0 = [-error, 0.0, -error, 0.0]
+    nonlinear = design.arm_response(arm_params, alpha, G_arm, t_nl, error0=e0)
+    linear = design.arm_response(design.ElasticArm(**BASE, M=0.0), alpha, G_arm, t_nl, error0=e0)
+    axes[0].plot(t_nl, nonlinear.x[0], style, label=f"nonlinear, error {error} rad")
+    axes[0].plot(t_nl, linear.x[0], ":", color="0.3")
+    axes[1].plot(t_nl, 1e3 * (nonlinear.x[0] - linear.x[0]), style, label=f"error {error} rad")
+    print(f"measurement error {error} rad: largest |θ_l nonlinear − θ_l linear| = "
+          f"{np.max(np.abs(nonlinear.x[0] - linear.x[0])):.2g} rad")
+axes[0].set(xlabel="time t in s", ylabel="link angle θ_l in rad", title="nonlinear arm (lines), linear (dotted)")
+axes[1].set(xlabel="time t in s", ylabel="difference in mrad", title="nonlinear − linear")
+axes[0].legend(fontsize=8)
+axes[1].legend(fontsize=8)
+plt.tight_layout()
+plt.show()
+
+# %% [markdown]
+# Without a measurement error the nonlinear loop is the linear one to the integrator's precision (the
+# report's claim). With the error, the controller linearizes at $\hat x \ne x$ while the observer converges,
+# so for a few milliseconds the cancellation is inexact: "nearly identical", as the report's Figure 5.3
+# says, not exactly.
+#
+# ## 6 Singular perturbation
+#
+# With $z_1 = k(\theta_l - \theta_m)$ (the spring torque), $\epsilon = 1/\sqrt{k_1}$, $k_2 = k/k_1$ and
+# $z_2 = \epsilon \dot z_1$ (6.1) the model splits into slow $(x_1, x_2)$ and fast $(z_1, z_2)$ parts; for
+# $\epsilon \to 0$ the slow part is the rigid joint (6.11): $(J_m + J_l)\ddot\theta_l + (B_m + B_l)\dot\theta_l = u$.
+# The listing SINGPPPL gives $k_1 = 10$ and the gains $G = (-3.645, -0.290029, 18.4631, 0.485576)$ for
+# $u = G (x, z) - G_{11} r$. Their closed-loop poles:
+
+# %%
+k1 = 10.0
+eps, k2 = 1.0 / np.sqrt(k1), 0.8 / k1
+A_sp = np.array([[0, 1, 0, 0], [0, 0, -1 / 4e-4, 0], [0, 0, 0, 1 / eps],
+                 [0, k2 * 0.015 / 4e-4 / eps, -k2 * 2 / 4e-4 / eps, -0.015 / 4e-4]])
+B_sp = np.array([[0.0], [0.0], [0.0], [-k2 / 4e-4 / eps]])
+G_listed = np.array([[-3.645, -0.290029, 18.4631, 0.485576]])
+print("rigid (slow) model poles:", analysis.format_poles(np.roots([8e-4, 0.015, 0.0])))
+print("listed gains give the poles", analysis.format_poles(np.linalg.eigvals(A_sp + B_sp @ G_listed)))
+A22, B2, A12 = eps * A_sp[2:, 2:], eps * B_sp[2:], A_sp[:2, 2:]
+Gf = -design.place_poles(A22, B2, [-45.0, -45.0])
+print("fast gains for poles −45 in the fast time scale τ = t/ε:", (np.round(Gf[0], 4) + 0.0).tolist())
+
+# %% [markdown]
+# The listed gains do **not** give the report's poles $-7.37 \pm j36.92$, $-16.55$, $-77.67$: they place
+# them at $-145.8 \pm j59.0$ and $-26.5 \pm j5.96$. The fast gains $G_{21}, G_{22}$ are what placing the fast
+# subsystem's poles at −45 in the fast time scale gives (18.47, 0.4856 against 18.4631, 0.485576); the slow
+# gains $G_{11}, G_{12}$ we could not reproduce from the second-order procedure (6.28)–(6.36) as printed
+# (its equations are partly unreadable). What the listed gains do, against the LQR design:
+
+# %%
+V_sp = -G_listed[0, 0]
+out_sp = sim.simulate(A_sp + B_sp @ G_listed, B_sp * V_sp, np.vstack([np.eye(4)[:1], G_listed]),
+                      [[0.0], [V_sp]], t_ss, np.ones(t_ss.size))
+tr_sp, ts_sp, os_sp = metrics(t_ss, out_sp[0])
+print(f"listed gains: Tr {tr_sp:.3g} s, Ts {ts_sp:.3g} s, overshoot {os_sp:.2g} %, u(0) = {out_sp[1][0]:.3g} N m "
+      "(report 0.120 s, 0.180 s, 3.0 N m)")
+print(f"LQR (base):   Tr {lqr_results['base'][2]:.3g} s, Ts {lqr_results['base'][3]:.3g} s, "
+      f"u(0) = {lqr_results['base'][4]:.3g} N m")
+
+# %% [markdown]
+# ## 7 The report against us
+#
+# Every number the report states, beside what its equations give here (times: rise 10–90 %, settling 5 %).
+
+# %%
+rows = [("PD poles, base, Kp = 0.105", "−10.73 ± j5.83, −8.02 ± j58.67",
+         analysis.format_poles(pd_results[("base", "link", 0.105)][3]), "5.83 is a misprint of 5.89")]
+for (name, fb, gain), report in zip(pd_results, [(0.219, 0.312), (0.232, 0.316), ("8.3 % overshoot", ""),
+                                                 (0.527, 0.75), (0.121, 0.182), (0.11, 0.164)]):
+    tr, ts, os_, _ = pd_results[(name, fb, gain)]
+    ours = f"{tr:.3g}, {ts:.3g} s" if report[1] else f"{os_:.2g} % overshoot"
+    rows.append((f"PD {fb}, {name}, Kp = {gain}: Tr, Ts", f"{report[0]}, {report[1]} s" if report[1] else report[0],
+                 ours, "reads the 5 % band" if report[1] else "read from a plot"))
+rows.append(("critical gain, link feedback", "(3.5): 3.0", f"{case_study.critical_gain():.3g}",
+             "the third Hurwitz condition binds, not (1.6)"))
+rows.append(("poles at −80: Tr, Ts, u(0)", "0.061 s, unreadable, 7.5 N m",
+             f"{tr80:.3g} s, {ts80:.3g} s, {u80[0]:.3g} N m", "u(0) = K1 + K3 exactly"))
+report_lqr = {"base": ("−0*69037 0.0264752 2.11025 0.0389741", "0.053, 0.087"),
+              "k = 4": ("−0.501667 0.011113 150167 0.02889", "0.08, 0.122"),
+              "J_l = 0.0012": ("−0.09479 0.0354828 0.911287 0.0252579", "0.096, 0.158"),
+              "B_l = 0.015": ("−0.0725941 0.0115011 1.34162 0.0293279", "0.079, 0.140")}
+for name, (gains, times) in report_lqr.items():
+    K, poles, tr, ts, umax, defl = lqr_results[name]
+    rows.append((f"LQR {name}: K", gains, " ".join(f"{v:.6g}" for v in K[0]),
+                 {"base": "OCR of −0.696037", "k = 4": "OCR of 1.50167", "B_l = 0.015": "sign typo: +0.0726"}
+                 .get(name, "reproduces")))
+    rows.append((f"LQR {name}: Tr, Ts", times + " s", f"{tr:.3g}, {ts:.3g} s", "reproduces"))
+rows.append(("LQR base: torque, deflection", "< 1.4 N m, 0.3 rad",
+             f"{lqr_results['base'][4]:.3g} N m, {lqr_results['base'][5]:.2g} rad", "1.41: read from a plot"))
+rows.append(("observer −200: Tr, Ts (estimated)", "0.048, 0.088 s", f"{tr_o:.3g}, {ts_o:.3g} s",
+             "depends on the sign of the error"))
+rows.append(("singular perturbation: poles", "−7.37 ± j36.92, −16.55, −77.67",
+             analysis.format_poles(np.linalg.eigvals(A_sp + B_sp @ G_listed)), "listed gains ≠ stated poles"))
+rows.append(("singular perturbation: Tr, Ts, u(0)", "0.120, 0.180 s, 3.0 N m",
+             f"{tr_sp:.3g}, {ts_sp:.3g} s, {out_sp[1][0]:.3g} N m", "with the listed gains"))
+rows.append(("reflected link mass", "0.02 kg", "Ml²/100² = 5e-05 kg m²", "0.02 kg reflects the torque (1/N)"))
+for quantity, theirs, ours, why in rows:
+    print(f"{quantity:<38} | report {theirs:<38} | ours {ours:<38} | {why}")
+
+# %% [markdown]
+# ## 8 Explore: PD control of the elastic joint
+#
+# Feedback of the motor or the link angle, the gain, the derivative time and the physical parameters.
+# The root locus is drawn for the current $T_d$, $k$, $J_l$, $B_l$; **press on a branch** to pick $K_p$.
+# The readout gives the critical gain (link feedback) by the closed-loop poles.
+
+# %%
+t_pd_explorer = sim.time_grid(1.0, 801)
+_locus_cache = {}
+
+
+def pd_locus(fb, Td, k, Jl, Bl):
+    key = (fb, Td, k, Jl, Bl)
+    if key not in _locus_cache:
+        p = dict(BASE, k=k, Jl=Jl, Bl=Bl)
+        _locus_cache[key] = analysis.root_locus(pd_loop_ss(fb, p, Td),
+                                                gains=np.concatenate([[0.0], np.logspace(-3, 1.3, 150)]))
+    return _locus_cache[key]
+
+
+def pd_frame(feedback, Kp, Td, k, Jl, Bl):
+    p = dict(BASE, k=k, Jl=Jl, Bl=Bl)
+    y, poles = pd_step(feedback, Kp, p, t_pd_explorer, Td)
+    stability = analysis.stability(poles)
+    tr, ts, os_ = metrics(t_pd_explorer, y) if stability == "stable" else (np.nan,) * 3
+    critical = case_study.critical_gain(Td=Td, k=k, Jl=Jl, Bl=Bl) if feedback == "link" else np.inf
+    return widgets.Frame(
+        {"locus": widgets.LocusData(pd_locus(feedback, Td, k, Jl, Bl), poles, Kp),
+         "response": widgets.TimeData(t_pd_explorer, {"y": y, "r": np.ones(t_pd_explorer.size)},
+                                      include=(0.0, 1.0), window=None if stability == "stable" else (-1.0, 3.0))},
+        {"closed loop": widgets.verdict_of_stability(stability), "rise time": widgets.fmt(tr, "s"),
+         "settling (5 %)": widgets.fmt(ts, "s"), "overshoot": widgets.fmt(os_, "%"),
+         "critical Kp": "none (stable for all Kp)" if np.isinf(critical) else f"{critical:.3g}",
+         "poles": analysis.format_poles(poles)},
+        banner="" if stability == "stable" else f"{stability.upper()}: Kp above the critical gain")
+
+
+pd_explorer = widgets.Explorer(
+    pd_frame,
+    {"feedback": widgets.Choice({"link θ_l": "link", "motor θ_m": "motor"}, "link", label="feedback of"),
+     "Kp": widgets.Param(0.01, 3.0, 0.105, scale="log", label="gain Kp"),
+     "Td": widgets.Param(0.001, 0.02, 0.005, label="T_d", unit="s"),
+     "k": widgets.Param(0.2, 8.0, 0.8, scale="log", label="stiffness k", unit="N m/rad"),
+     "Jl": widgets.Param(1e-4, 4e-3, 4e-4, scale="log", label="link inertia J_l", unit="kg m²"),
+     "Bl": widgets.Param(0.0, 0.05, 0.0, label="link damping B_l", unit="N m s/rad")},
+    [[widgets.TimePanel([widgets.Curve("r", "reference", "--", color="0.45"), widgets.Curve("y", "link θ_l")],
+                        "link angle", "rad", legend="inside")],
+     [pd_locus_panel := widgets.RootLocusPanel(title="root locus in Kp")]],
+    title="PD control of the elastic joint", figsize=(8.6, 3.8), readout_columns=3,
+    pointer=[widgets.PickGain(pd_locus_panel, "Kp")])
+pd_explorer
+
+# %% [markdown]
+# ## 9 Explore: LQR weights
+#
+# The diagonal of $Q$ (log scale) and $R$ for one of the four parameter sets; the LQR step and torque
+# against the PD design with the report's gain for that set.
+
+# %%
+PD_GAIN = {"base": 0.105, "k = 4": 0.105, "J_l = 0.0012": 0.045, "B_l = 0.015": 0.35}
+PD_REFERENCE = {name: pd_step("link", PD_GAIN[name], SETS[name], t_ss)[0] for name in SETS}
+PLANTS = {name: models.elastic_joint(**p) for name, p in SETS.items()}
+
+
+def lqr_frame(parameters, q1, q2, q3, q4, R):
+    plant = PLANTS[parameters]
+    S = scipy.linalg.solve_continuous_are(plant.A, plant.B, np.diag([q1, q2, q3, q4]), np.array([[R]]))
+    K = plant.B.T @ S / R
+    y, m, u = state_step(SETS[parameters], K)
+    poles = np.linalg.eigvals(plant.A - plant.B @ K)
+    tr, ts, os_ = metrics(t_ss, y)
+    return widgets.Frame(
+        {"response": widgets.TimeData(t_ss, {"y": y, "m": m, "pd": PD_REFERENCE[parameters], "u": u},
+                                      include=(0.0, 1.0)),
+         "poles": widgets.PoleZeroData(poles)},
+        {"K": " ".join(f"{v:.3g}" for v in K[0]), "rise time": widgets.fmt(tr, "s"),
+         "settling (5 %)": widgets.fmt(ts, "s"), "overshoot": widgets.fmt(os_, "%"),
+         "peak torque": widgets.fmt(np.max(np.abs(u)), "N m"), "poles": analysis.format_poles(poles)})
+
+
+weight = dict(scale="log", steps=120)
+lqr_explorer = widgets.Explorer(
+    lqr_frame,
+    {"parameters": widgets.Choice(list(SETS), "base", label="arm"),
+     "q1": widgets.Param(1.0, 1e4, 100.0, label="q1 (θ_l)", **weight),
+     "q2": widgets.Param(1e-3, 10.0, 0.1, label="q2 (θ_l')", **weight),
+     "q3": widgets.Param(1.0, 1e4, 100.0, label="q3 (θ_m)", **weight),
+     "q4": widgets.Param(1e-3, 10.0, 0.1, label="q4 (θ_m')", **weight),
+     "R": widgets.Param(1.0, 1e4, 100.0, label="R", **weight)},
+    [[widgets.TimePanel([widgets.Curve("pd", "PD (report's gain)", "--", color="0.5"),
+                         widgets.Curve("y", "LQR link θ_l"), widgets.Curve("m", "LQR motor θ_m", ":")],
+                        "angle", "rad", effort=[widgets.Curve("u", "LQR torque")], effort_unit="N m",
+                        legend="inside")],
+     [widgets.PoleZeroPanel(title="closed-loop poles")]],
+    title="LQR weights", figsize=(8.6, 4.2), readout_columns=3)
+lqr_explorer
+
+# %% [markdown]
+# ## 10 Explore: the nonlinear arm
+#
+# The link mass, the initial measurement error and the reference step: the nonlinear arm under the
+# feedback-linearizing law and the nonlinear observer (the report's LQR poles, observer at −200), against
+# the linear loop with the same error. Without an error the two coincide for every mass and step.
+
+# %%
+t_arm = sim.time_grid(0.3, 401)
+A_error = A - L_obs @ C
+UNIT_ERRORS = design.feedback_linearization.error_trajectory(A_error, [1.0, 0.0, 1.0, 0.0],
+                                                              (t_arm[1] - t_arm[0]) / 2, 2 * (t_arm.size - 1))
+LINEAR_ARM = design.ElasticArm(**BASE, M=0.0)
+
+
+def arm_frame(M, error, r):
+    errors = -error * UNIT_ERRORS                     # observer starts at x + error: e = x - x_hat
+    nonlinear = design.arm_response(design.ElasticArm(**BASE, M=M, l=0.5), alpha, G_arm, t_arm, r=r,
+                                    errors=errors)
+    linear = design.arm_response(LINEAR_ARM, alpha, G_arm, t_arm, r=r, errors=errors)
+    finite = np.all(np.isfinite(nonlinear.x))
+    difference = nonlinear.x[0] - linear.x[0]
+    return widgets.Frame(
+        {"response": widgets.TimeData(t_arm, {"nl": nonlinear.x[0], "lin": linear.x[0], "u": nonlinear.u,
+                                              "u_lin": linear.u}, include=(0.0, r),
+                                      window=None if finite else (-1.0, 3.0)),
+         "difference": (t_arm, 1e3 * difference)},
+        {"largest difference": widgets.fmt(float(np.nanmax(np.abs(difference))), "rad"),
+         "M g l": widgets.fmt(M * 9.8065 * 0.5, "N m"),
+         "peak torque": widgets.fmt(float(np.nanmax(np.abs(nonlinear.u))), "N m")},
+        banner="" if finite else "DIVERGED")
+
+
+arm_explorer = widgets.Explorer(
+    arm_frame,
+    {"M": widgets.Param(0.0, 0.2, 0.02, label="link mass M", unit="kg"),
+     "error": widgets.Param(-0.1, 0.1, 0.05, label="measurement error", unit="rad"),
+     "r": widgets.Param(0.1, 2.0, 1.0, label="reference step", unit="rad")},
+    [[widgets.TimePanel([widgets.Curve("lin", "linear loop", "--", color="0.4"),
+                         widgets.Curve("nl", "nonlinear arm")], "link angle", "rad",
+                        effort=[widgets.Curve("u_lin", "linear", "--", color="0.4"),
+                                widgets.Curve("u", "nonlinear")], effort_unit="N m", legend="inside")],
+     [widgets.CurvesPanel([widgets.Curve("difference", "nonlinear − linear")], "difference", "mrad",
+                          include=(0.0,))]],
+    title="Nonlinear arm: feedback linearization and nonlinear observer", figsize=(8.6, 4.0))
+arm_explorer
+
+# %% [markdown]
+# ## 11 Exercises
+#
+# **Task 1.** The critical gain $K_p$ of PD control with feedback of the link position (base parameters,
+# $T_d = 5$ ms), from the Routh conditions or the closed-loop poles.
+
+# %% exercise="cs.task1" tags=["exercise"]
+# BEGIN SOLUTION
+Kp_critical = float(min(third))
+# END SOLUTION
+
+# %% grade={"id": "cs.task1", "points": 2} tags=["check"]
+case_study.task1(Kp_critical)
+
+# %% [markdown]
+# **Task 2.** A new arm, $k = 2$ N m/rad, $J_l = 8\cdot10^{-4}$ kg m² (the other values as in the base case):
+# a state-feedback gain `K` (1 × 4, $u = -Kx + (K_1 + K_3) r$) whose step rises (10–90 %) within 0.05 s
+# with the torque never above 2 N m. LQR with weights of your choice is the intended route.
+
+# %% exercise="cs.task2" tags=["exercise"]
+# BEGIN SOLUTION
+K = lqr_gain(case_study.TASK.new_arm, [200, 0.1, 200, 0.1], 120.0)
+# END SOLUTION
+
+# %% grade={"id": "cs.task2", "points": 3} tags=["check"]
+case_study.task2(K)
+
+# %% [markdown]
+# **Task 3.** The base case with the report's LQR design and a 0.05 rad error in the initial link and motor
+# positions: observer poles (four, or one for all) for which the link angle stays within 0.015 rad of the
+# response with the true states. (The report's −200 does not: try it and find out why.)
+
+# %% exercise="cs.task3" tags=["exercise"]
+# BEGIN SOLUTION
+observer_poles = [-120.0] * 4
+# END SOLUTION
+
+# %% grade={"id": "cs.task3", "points": 2} tags=["check"]
+case_study.task3(observer_poles)
+
+# %% [markdown]
+# ## Key takeaways
+#
+# - The joint's compliance caps a PD loop: with link feedback it turns unstable at $K_p = 0.75$ (base case),
+#   and a stiffer joint does not raise that gain; link damping and a small link inertia help.
+# - Full state feedback (LQR) is four to five times faster at a similar torque; the report's LQR gains and
+#   poles all reproduce (up to a sign typo and two misread digits).
+# - Feedback linearization in the link coordinates (position, velocity, acceleration, jerk) recovers the
+#   linear response exactly; the nonlinear observer's error is exactly linear because the nonlinearity
+#   depends on the measured angle only.
+# - A faster observer is not always better: under an initial position error it peaks.
+# - Check a report's numbers against its equations: here the appendix's stability bound and the singular
+#   perturbation gains do not hold as printed.
