@@ -123,7 +123,7 @@ def pd_loop_ss(fb, p, Td=TD):
     return control.ss(control.tf(num, den))
 
 
-fig, axes = plt.subplots(1, 3, figsize=(11, 3.4))
+fig, axes = plt.subplots(1, 3, figsize=(11, 3.4), layout="constrained")
 for ax, fb in zip(axes[:2], ["motor", "link"]):
     locus = analysis.root_locus(pd_loop_ss(fb, BASE), gains=np.concatenate([[0], np.logspace(-3, 1.5, 400)]))
     ax.plot(locus.branches.real, locus.branches.imag, lw=1.2)
@@ -139,7 +139,6 @@ for fb in ["motor", "link"]:
     peaks[fb] = f[np.argmax(magnitude * (f > 3))]
 axes[2].set(xlabel="frequency f in Hz", ylabel="|G / Kp| without T_d", title="frequency responses")
 axes[2].legend()
-plt.tight_layout()
 plt.show()
 print(f"resonance peaks: motor feedback {peaks['motor']:.3g} Hz (report 9.87), "
       f"link feedback {peaks['link']:.3g} Hz (report 9.07)")
@@ -355,7 +354,7 @@ arm_params = design.ElasticArm(**BASE, M=0.02, l=0.5)
 alpha = np.real(np.poly(lqr_results["base"][1]))
 G_arm = L_obs[:, 0]
 t_nl = sim.time_grid(0.3, 601)
-fig, axes = plt.subplots(1, 2, figsize=(10, 3.3))
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.3), layout="constrained")
 for error, style in [(0.0, "-"), (0.05, "--")]:
     e0 = [-error, 0.0, -error, 0.0]
     nonlinear = design.arm_response(arm_params, alpha, G_arm, t_nl, error0=e0)
@@ -369,7 +368,6 @@ axes[0].set(xlabel="time t in s", ylabel="link angle θ_l in rad", title="nonlin
 axes[1].set(xlabel="time t in s", ylabel="difference in mrad", title="nonlinear − linear")
 axes[0].legend(fontsize=8)
 axes[1].legend(fontsize=8)
-plt.tight_layout()
 plt.show()
 
 # %% [markdown]
@@ -463,7 +461,7 @@ for quantity, theirs, ours, why in rows:
 # The root locus is drawn for the current $T_d$, $k$, $J_l$, $B_l$; **press on a branch** to pick $K_p$.
 # The readout gives the critical gain (link feedback) by the closed-loop poles.
 
-# %%
+# %% tags=["nbval-ignore-output"]
 t_pd_explorer = sim.time_grid(1.0, 801)
 _locus_cache = {}
 
@@ -515,7 +513,7 @@ pd_explorer
 # The diagonal of $Q$ (log scale) and $R$ for one of the four parameter sets; the LQR step and torque
 # against the PD design with the report's gain for that set.
 
-# %%
+# %% tags=["nbval-ignore-output"]
 PD_GAIN = {"base": 0.105, "k = 4": 0.105, "J_l = 0.0012": 0.045, "B_l = 0.015": 0.35}
 PD_REFERENCE = {name: pd_step("link", PD_GAIN[name], SETS[name], t_ss)[0] for name in SETS}
 PLANTS = {name: models.elastic_joint(**p) for name, p in SETS.items()}
@@ -561,7 +559,7 @@ lqr_explorer
 # feedback-linearizing law and the nonlinear observer (the report's LQR poles, observer at −200), against
 # the linear loop with the same error. Without an error the two coincide for every mass and step.
 
-# %%
+# %% tags=["nbval-ignore-output"]
 t_arm = sim.time_grid(0.3, 401)
 A_error = A - L_obs @ C
 UNIT_ERRORS = design.feedback_linearization.error_trajectory(A_error, [1.0, 0.0, 1.0, 0.0],
