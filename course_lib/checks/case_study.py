@@ -56,7 +56,7 @@ def critical_gain(Td: float = TASK.Td, feedback: str = "link", **parameters) -> 
         low, high = high, 2.0 * high
         if high > 1e6:
             return float("inf")
-    for _ in range(80):
+    for _ in range(45):
         middle = 0.5 * (low + high)
         low, high = (middle, high) if analysis.is_stable(np.roots(_characteristic(middle, Td, feedback, **values))) \
             else (low, middle)

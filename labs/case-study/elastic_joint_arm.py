@@ -177,7 +177,7 @@ print("poles at Kp = 0.75:", analysis.format_poles(np.roots(np.polyadd(pd_open_l
 # $\pm j50$, i.e. 8 Hz), four times below the approximation's $3$. Figure I.1 against the stiffness:
 
 # %%
-stiffness = np.logspace(-1, 1.5, 60)
+stiffness = np.logspace(-1, 1.5, 30)
 exact = [case_study.critical_gain(k=k) for k in stiffness]
 exact_damped = [case_study.critical_gain(k=k, Bl=0.015) for k in stiffness]
 fig, ax = plt.subplots(figsize=(6, 3.2))
