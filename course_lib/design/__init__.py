@@ -7,7 +7,8 @@
 - :mod:`.feedback_linearization` — the elastic joint with gravity made exactly linear by feedback, and
   its observer with output injection (case study)
 - :mod:`.observer` — the observer gain by duality, the discrete Kalman filter (its loop,
-  its steady-state gain) and constant-gain estimators on measured data
+  its steady-state gain), constant-gain estimators on measured data and their exact
+  error covariance
 
 A controller takes the control error ``e = r - y`` and returns the plant input
 ``u``; state-feedback and observer gains are matrices that :mod:`course_lib.loops`
@@ -16,10 +17,11 @@ closes around a plant.
 
 from .feedback_linearization import ArmRun, ElasticArm, arm_response, closed_loop_dynamics
 from .loop_shaping import MagnitudeOptimumPI, magnitude_optimum_pi
-from .observer import KalmanRun, kalman_filter, observer_gain, run_estimator, steady_kalman_gain
+from .observer import (KalmanRun, estimator_covariance, kalman_filter, observer_gain, run_estimator,
+                       steady_kalman_gain)
 from .pid import pid
 from .state_feedback import bass_gura_toeplitz, place_poles, prefilter, quadratic_cost
 
 __all__ = ["pid", "MagnitudeOptimumPI", "magnitude_optimum_pi", "place_poles", "prefilter", "quadratic_cost",
            "bass_gura_toeplitz", "observer_gain", "steady_kalman_gain", "kalman_filter", "KalmanRun", "run_estimator",
-           "ElasticArm", "ArmRun", "arm_response", "closed_loop_dynamics"]
+           "estimator_covariance", "ElasticArm", "ArmRun", "arm_response", "closed_loop_dynamics"]
