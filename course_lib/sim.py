@@ -20,7 +20,7 @@ import scipy.linalg
 
 from ._validate import finite, positive
 
-__all__ = ["time_grid", "step_input", "zoh_matrices", "simulate", "simulate_nonlinear", "simulate_feedback"]
+__all__ = ["time_grid", "step_input", "zoh_matrices", "simulate", "simulate_constant", "simulate_nonlinear", "simulate_feedback"]
 
 
 def time_grid(t_final: float, n_points: int = 601) -> np.ndarray:
@@ -107,6 +107,64 @@ def simulate(A, B, C, D, t, u, x0=None, bound: float = 1e8) -> np.ndarray:
                 states[start + int(np.argmax(outside)):] = np.nan
                 break
     return C @ states.T + D @ u
+
+
+def simulate_constant(A, B, C, D, t, u=1.0, x0=None, bound: float = 1e8) -> np.ndarray:
+    """Response of ``x' = A x + B u, y = C x + D u`` to inputs held constant (a step at t = 0), on the grid ``t``.
+
+    The same numbers as :func:`simulate` with ``u`` constant, computed without a loop over
+    the time steps: with ``x_k`` the state after ``k`` steps, ``x_(h+j) = Ad^h x_j + s_h``
+    (``s_h`` the response from rest after ``h`` steps), so the grid fills up in
+    ``log2(len(t))`` matrix products. Fast enough to run on every frame of an explorer.
+
+    Parameters
+    ----------
+    A, B, C, D : array_like
+        State-space matrices (``n`` states, ``m`` inputs, ``p`` outputs).
+    t : array_like
+        Uniform, increasing time grid in s, from the moment the inputs switch on.
+    u : float or array_like, optional
+        The constant inputs: one number for all, or ``m`` numbers.
+    x0 : array_like, optional
+        Initial state (zeros by default).
+    bound : float, optional
+        From the first time a state exceeds this magnitude the outputs are ``nan``, as in :func:`simulate`.
+
+    Returns
+    -------
+    numpy.ndarray
+        Outputs, shape ``(p, len(t))``.
+    """
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    C = np.atleast_2d(np.asarray(C, dtype=float))
+    n = A.shape[0]
+    B = np.asarray(B, dtype=float).reshape(n, -1)
+    D = np.asarray(D, dtype=float).reshape(C.shape[0], B.shape[1])
+    t = np.asarray(t, dtype=float)
+    u = np.broadcast_to(np.asarray(u, dtype=float).ravel(), (B.shape[1],))
+    dt = t[1] - t[0] if t.size > 1 else 1.0
+    if t.size < 2 or dt <= 0 or not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-12):
+        raise ValueError("t must be a uniform, increasing time grid (use sim.time_grid).")
+    Ad, Bd = zoh_matrices(A, B, dt)
+    steps = t.size
+    forced = np.zeros((steps, n))                 # from rest: s_k
+    free = np.zeros((steps, n))                   # from x0: Ad^k x0
+    free[0] = 0.0 if x0 is None else np.asarray(x0, dtype=float).reshape(n)
+    forced[1] = Bd @ u
+    power, h = Ad.copy(), 1                       # power = Ad^h
+    with np.errstate(over="ignore", invalid="ignore"):
+        free[1] = Ad @ free[0]
+        while h + 1 < steps:
+            end = min(2 * h, steps - 1)
+            forced[h + 1:end + 1] = forced[1:end - h + 1] @ power.T + forced[h]
+            free[h + 1:end + 1] = free[1:end - h + 1] @ power.T
+            power = power @ power
+            h *= 2
+        states = free + forced
+        outside = ~(np.abs(states) <= bound).all(axis=1)    # also catches nan
+    if outside.any():
+        states[int(np.argmax(outside)):] = np.nan
+    return C @ states.T + (D @ u)[:, None]
 
 
 def simulate_nonlinear(system: control.NonlinearIOSystem, t, x0, u=0.0, rtol: float = 1e-8,

@@ -35,6 +35,14 @@ def test_task1_names_the_usual_mistakes(answer, words):
         case_study.task1(answer)
 
 
+@pytest.mark.parametrize("Td, parameters", [(0.005, {}), (0.001, dict(k=8.0)), (0.02, dict(k=0.2, Jl=4e-3)),
+                                           (0.005, dict(Bl=0.05, Jl=1e-4)), (0.012, dict(k=2.0, Bl=0.015))])
+def test_critical_gain_in_closed_form_is_where_the_poles_cross(Td, parameters):
+    closed_form = case_study.critical_gain(Td=Td, **parameters)
+    by_poles = case_study._critical_gain_by_poles(Td, "link", **dict(TASK.base, **parameters))
+    assert closed_form == pytest.approx(by_poles, rel=1e-9)
+
+
 def lqr(q, R, parameters=TASK.new_arm):
     plant = models.elastic_joint(**parameters)
     S = scipy.linalg.solve_continuous_are(plant.A, plant.B, np.diag(q), np.array([[R]]))

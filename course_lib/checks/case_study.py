@@ -49,8 +49,36 @@ def _characteristic(Kp: float, Td: float, feedback: str, k, Bm, Jm, Bl, Jl) -> n
 
 
 def critical_gain(Td: float = TASK.Td, feedback: str = "link", **parameters) -> float:
-    """The smallest Kp > 0 at which PD control with feedback of the link angle becomes unstable (bisection)."""
+    """The smallest Kp > 0 at which PD control ``Kp (1 + Td s)`` becomes unstable (``inf``: none found).
+
+    With link feedback the closed loop is ``a0 s^4 + a1 s^3 + a2 s^2 + a3 s + a4`` with
+    ``a3 = k (Bm + Bl + Kp Td)``, ``a4 = k Kp`` (the other coefficients do not depend on
+    Kp), and the Routh–Hurwitz condition that binds, ``a1 a2 a3 - a1^2 a4 - a0 a3^2 > 0``, is a
+    quadratic in Kp: its positive root is the boundary (closed form, cheap enough for every
+    frame of an explorer). With motor feedback the boundary is found on the closed-loop
+    poles (bisection).
+    """
     values = dict(TASK.base, **parameters)
+    if feedback == "link":
+        return _link_critical_gain(Td, **values)
+    return _critical_gain_by_poles(Td, feedback, **values)
+
+
+def _link_critical_gain(Td: float, k, Bm, Jm, Bl, Jl) -> float:
+    """The positive root of the third Hurwitz determinant, a quadratic in Kp (link feedback)."""
+    a0, a1, a2 = Jm * Jl, Bm * Jl + Bl * Jm, k * (Jm + Jl) + Bm * Bl
+    c, d = k * (Bm + Bl), k * Td                       # a3 = c + d Kp
+    # a1 a2 (c + d Kp) - a1^2 k Kp - a0 (c + d Kp)^2 = q2 Kp^2 + q1 Kp + q0
+    q2, q1, q0 = -a0 * d * d, a1 * a2 * d - a1 * a1 * k - 2.0 * a0 * c * d, a1 * a2 * c - a0 * c * c
+    if q0 <= 0.0:
+        return 0.0                                     # not even stable at a small gain
+    if q2 == 0.0:
+        return -q0 / q1 if q1 < 0.0 else float("inf")
+    return float((-q1 - np.sqrt(q1 * q1 - 4.0 * q2 * q0)) / (2.0 * q2))   # q2 < 0 < q0: one positive root
+
+
+def _critical_gain_by_poles(Td: float, feedback: str, **values) -> float:
+    """The critical gain by bisection on the closed-loop poles (any feedback)."""
     low, high = 0.0, 1.0
     while analysis.is_stable(np.roots(_characteristic(high, Td, feedback, **values))):
         low, high = high, 2.0 * high

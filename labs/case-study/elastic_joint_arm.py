@@ -35,10 +35,14 @@
 # time** in a **5 % band** (the report's figures reproduce with that band, not with the 2 % of the labs).
 
 # %%
+import functools
+import itertools
+
 import control
 import matplotlib.pyplot as plt
 import numpy as np
 import scipy.linalg
+import scipy.signal
 import sympy as sp
 
 import course_lib
@@ -202,8 +206,8 @@ def pd_step(fb, Kp, p, t, Td=TD):
     """
     num, den = pd_open_loop(fb, **p, Td=Td)
     characteristic = np.polyadd(den, Kp * num)
-    closed = control.ss(control.tf(Kp * p["k"] * np.array([Td, 1.0]), characteristic))
-    y = sim.simulate(closed.A, closed.B, closed.C, closed.D, t, np.ones(t.size))[0]
+    closed = scipy.signal.tf2ss(Kp * p["k"] * np.array([Td, 1.0]), characteristic)
+    y = sim.simulate_constant(*closed, t)[0]
     return y, np.roots(characteristic)
 
 
@@ -247,11 +251,11 @@ t_ss = sim.time_grid(0.4, 4001)
 
 
 def state_step(p, K, t=t_ss):
-    """Link angle, motor angle and torque for r = 1 under u = -K x + (K1 + K3) r."""
-    plant = models.elastic_joint(**p)
+    """Link angle, motor angle and torque for r = 1 under u = -K x + (K1 + K3) r (p: parameters or the plant)."""
+    plant = p if isinstance(p, control.StateSpace) else models.elastic_joint(**p)
     V = K[0, 0] + K[0, 2]
-    out = sim.simulate(plant.A - plant.B @ K, plant.B * V, np.vstack([np.eye(4)[[0, 2]], -K]),
-                       [[0.0], [0.0], [V]], t, np.ones(t.size))
+    out = sim.simulate_constant(plant.A - plant.B @ K, plant.B * V, np.vstack([np.eye(4)[[0, 2]], -K]),
+                                [[0.0], [0.0], [V]], t)
     return out[0], out[1], out[2]
 
 
@@ -459,20 +463,35 @@ for quantity, theirs, ours, why in rows:
 #
 # Feedback of the motor or the link angle, the gain, the derivative time and the physical parameters.
 # The root locus is drawn for the current $T_d$, $k$, $J_l$, $B_l$; **press on a branch** to pick $K_p$.
-# The readout gives the critical gain (link feedback) by the closed-loop poles.
+# The readout gives the critical gain (link feedback) by the third Hurwitz condition of section 3.1 (a
+# quadratic in $K_p$, solved in closed form).
 
 # %% tags=["nbval-ignore-output"]
 t_pd_explorer = sim.time_grid(1.0, 801)
-_locus_cache = {}
+LOCUS_GAINS = np.concatenate([[0.0], np.logspace(-3, 1.3, 150)])
+ORDERINGS = np.array(list(itertools.permutations(range(4))))      # the 24 ways to match four poles
 
 
+@functools.lru_cache(maxsize=256)
 def pd_locus(fb, Td, k, Jl, Bl):
-    key = (fb, Td, k, Jl, Bl)
-    if key not in _locus_cache:
-        p = dict(BASE, k=k, Jl=Jl, Bl=Bl)
-        _locus_cache[key] = analysis.root_locus(pd_loop_ss(fb, p, Td),
-                                                gains=np.concatenate([[0.0], np.logspace(-3, 1.3, 150)]))
-    return _locus_cache[key]
+    """The root locus in Kp: the roots of Δ(s) + Kp N(s) for all gains at once, matched into branches.
+
+    The same branches as `analysis.root_locus` (each row's poles ordered to move least from the row
+    before), with the roots of all the gains from one stacked eigenvalue call: fast enough to follow
+    a slider of the plant.
+    """
+    num, den = pd_open_loop(fb, **dict(BASE, k=k, Jl=Jl, Bl=Bl), Td=Td)
+    polynomials = den + LOCUS_GAINS[:, None] * np.pad(num, (den.size - num.size, 0))
+    companions = np.zeros((LOCUS_GAINS.size, 4, 4))
+    companions[:, 0, :] = -polynomials[:, 1:] / polynomials[:, :1]
+    companions[:, 1:, :3] = np.eye(3)
+    roots = np.linalg.eigvals(companions)
+    branches = np.empty_like(roots)
+    branches[0] = roots[0]
+    for row in range(1, roots.shape[0]):
+        candidates = roots[row][ORDERINGS]
+        branches[row] = candidates[np.argmin(np.abs(candidates - branches[row - 1]).sum(axis=1))]
+    return analysis.RootLocus(LOCUS_GAINS, branches, roots[0], np.roots(num))
 
 
 def pd_frame(feedback, Kp, Td, k, Jl, Bl):
@@ -515,7 +534,8 @@ pd_explorer
 
 # %% tags=["nbval-ignore-output"]
 PD_GAIN = {"base": 0.105, "k = 4": 0.105, "J_l = 0.0012": 0.045, "B_l = 0.015": 0.35}
-PD_REFERENCE = {name: pd_step("link", PD_GAIN[name], SETS[name], t_ss)[0] for name in SETS}
+t_lqr = sim.time_grid(0.4, 801)
+PD_REFERENCE = {name: pd_step("link", PD_GAIN[name], SETS[name], t_lqr)[0] for name in SETS}
 PLANTS = {name: models.elastic_joint(**p) for name, p in SETS.items()}
 
 
@@ -523,11 +543,11 @@ def lqr_frame(parameters, q1, q2, q3, q4, R):
     plant = PLANTS[parameters]
     S = scipy.linalg.solve_continuous_are(plant.A, plant.B, np.diag([q1, q2, q3, q4]), np.array([[R]]))
     K = plant.B.T @ S / R
-    y, m, u = state_step(SETS[parameters], K)
+    y, m, u = state_step(plant, K, t_lqr)
     poles = np.linalg.eigvals(plant.A - plant.B @ K)
-    tr, ts, os_ = metrics(t_ss, y)
+    tr, ts, os_ = metrics(t_lqr, y)
     return widgets.Frame(
-        {"response": widgets.TimeData(t_ss, {"y": y, "m": m, "pd": PD_REFERENCE[parameters], "u": u},
+        {"response": widgets.TimeData(t_lqr, {"y": y, "m": m, "pd": PD_REFERENCE[parameters], "u": u},
                                       include=(0.0, 1.0)),
          "poles": widgets.PoleZeroData(poles)},
         {"K": " ".join(f"{v:.3g}" for v in K[0]), "rise time": widgets.fmt(tr, "s"),
@@ -560,25 +580,37 @@ lqr_explorer
 # the linear loop with the same error. Without an error the two coincide for every mass and step.
 
 # %% tags=["nbval-ignore-output"]
-t_arm = sim.time_grid(0.3, 401)
+t_arm = sim.time_grid(0.3, 301)             # 1 ms steps: within 1e-5 rad of a 16 times finer grid
 A_error = A - L_obs @ C
 UNIT_ERRORS = design.feedback_linearization.error_trajectory(A_error, [1.0, 0.0, 1.0, 0.0],
                                                               (t_arm[1] - t_arm[0]) / 2, 2 * (t_arm.size - 1))
 LINEAR_ARM = design.ElasticArm(**BASE, M=0.0)
+# Without gravity the loop is linear: its response is r times the unit step's plus the error times the unit error's.
+LINEAR_STEP = design.arm_response(LINEAR_ARM, alpha, G_arm, t_arm, r=1.0, errors=0.0 * UNIT_ERRORS)
+LINEAR_ERROR = design.arm_response(LINEAR_ARM, alpha, G_arm, t_arm, r=0.0, errors=-UNIT_ERRORS)
+
+
+def difference_scale(largest):
+    """±(1, 2 or 5 × 10^n) mrad above the largest difference, at least ±1 mrad: the axis changes only at those steps."""
+    exponent = np.floor(np.log10(max(largest, 1.0)))
+    ceiling = next(m for m in (1.0, 2.0, 5.0, 10.0) if m * 10**exponent >= largest) * 10**exponent
+    return np.array([0.0, 0.0]), np.array([-ceiling, ceiling])
 
 
 def arm_frame(M, error, r):
     errors = -error * UNIT_ERRORS                     # observer starts at x + error: e = x - x_hat
     nonlinear = design.arm_response(design.ElasticArm(**BASE, M=M, l=0.5), alpha, G_arm, t_arm, r=r,
                                     errors=errors)
-    linear = design.arm_response(LINEAR_ARM, alpha, G_arm, t_arm, r=r, errors=errors)
+    linear_angle = r * LINEAR_STEP.x[0] + error * LINEAR_ERROR.x[0]
+    linear_torque = r * LINEAR_STEP.u + error * LINEAR_ERROR.u
     finite = np.all(np.isfinite(nonlinear.x))
-    difference = nonlinear.x[0] - linear.x[0]
+    difference = nonlinear.x[0] - linear_angle
     return widgets.Frame(
-        {"response": widgets.TimeData(t_arm, {"nl": nonlinear.x[0], "lin": linear.x[0], "u": nonlinear.u,
-                                              "u_lin": linear.u}, include=(0.0, r),
+        {"response": widgets.TimeData(t_arm, {"nl": nonlinear.x[0], "lin": linear_angle, "u": nonlinear.u,
+                                              "u_lin": linear_torque}, include=(0.0, r),
                                       window=None if finite else (-1.0, 3.0)),
-         "difference": (t_arm, 1e3 * difference)},
+         "difference": (t_arm, 1e3 * difference),
+         "scale": difference_scale(1e3 * float(np.nanmax(np.abs(difference))) if finite else 1.0)},
         {"largest difference": widgets.fmt(float(np.nanmax(np.abs(difference))), "rad"),
          "M g l": widgets.fmt(M * 9.8065 * 0.5, "N m"),
          "peak torque": widgets.fmt(float(np.nanmax(np.abs(nonlinear.u))), "N m")},
@@ -594,8 +626,9 @@ arm_explorer = widgets.Explorer(
                          widgets.Curve("nl", "nonlinear arm")], "link angle", "rad",
                         effort=[widgets.Curve("u_lin", "linear", "--", color="0.4"),
                                 widgets.Curve("u", "nonlinear")], effort_unit="N m", legend="inside")],
-     [widgets.CurvesPanel([widgets.Curve("difference", "nonlinear − linear")], "difference", "mrad",
-                          include=(0.0,))]],
+     [widgets.CurvesPanel([widgets.Curve("difference", "nonlinear − linear"),
+                           widgets.Curve("scale", None, ",", color="none")],      # holds the axis on a 1-2-5 step
+                          "difference", "mrad", include=(0.0,))]],
     title="Nonlinear arm: feedback linearization and nonlinear observer", figsize=(8.6, 4.0))
 arm_explorer
 
