@@ -648,16 +648,16 @@ case_study.task1(Kp_critical)
 
 # %% [markdown]
 # **Task 2.** A new arm, $k = 2$ N m/rad, $J_l = 8\cdot10^{-4}$ kg m² (the other values as in the base case):
-# a state-feedback gain `K` (1 × 4, $u = -Kx + (K_1 + K_3) r$) whose step rises (10–90 %) within 0.05 s
+# a state-feedback gain `K_new_arm` (1 × 4, $u = -Kx + (K_1 + K_3) r$) whose step rises (10–90 %) within 0.05 s
 # with the torque never above 2 N m. LQR with weights of your choice is the intended route.
 
 # %% exercise="cs.task2" tags=["exercise"]
 # BEGIN SOLUTION
-K = lqr_gain(case_study.TASK.new_arm, [200, 0.1, 200, 0.1], 120.0)
+K_new_arm = lqr_gain(case_study.TASK.new_arm, [200, 0.1, 200, 0.1], 120.0)
 # END SOLUTION
 
 # %% grade={"id": "cs.task2", "points": 3} tags=["check"]
-case_study.task2(K)
+case_study.task2(K_new_arm)
 
 # %% [markdown]
 # **Task 3.** The base case with the report's LQR design and a 0.05 rad error in the initial link and motor
