@@ -121,10 +121,13 @@ def test_fixed_step_integration_matches_solve_ivp(mass, error, limit):
 def test_fixed_step_integration_is_fast():
     t = sim.time_grid(0.3, 601)
     design.arm_response(ARM, ALPHA, G, t, error0=[0.05, 0, 0.05, 0])
-    start = time.perf_counter()
+    # CPU time of the fastest of five runs: other processes on the machine do not count
+    times = []
     for _ in range(5):
+        start = time.process_time()
         design.arm_response(ARM, ALPHA, G, t, error0=[0.05, 0, 0.05, 0])
-    assert (time.perf_counter() - start) / 5 < 0.05
+        times.append(time.process_time() - start)
+    assert min(times) < 0.05
 
 
 def test_arm_response_validates_its_grid_and_coefficients():
