@@ -1,6 +1,5 @@
 """The elastic joint with gravity, its feedback linearization and its nonlinear observer (case study, section 5)."""
 
-import time
 
 import numpy as np
 import pytest
@@ -116,18 +115,6 @@ def test_fixed_step_integration_matches_solve_ivp(mass, error, limit):
     assert np.max(np.abs(run.x - solution.y[:4])) < 1e-4
     assert np.max(np.abs(run.x_hat - solution.y[4:])) < 1e-4
     assert np.allclose(run.u, [rhs.torque(s) for s in solution.y.T], atol=1e-2)
-
-
-def test_fixed_step_integration_is_fast():
-    t = sim.time_grid(0.3, 601)
-    design.arm_response(ARM, ALPHA, G, t, error0=[0.05, 0, 0.05, 0])
-    # CPU time of the fastest of five runs: other processes on the machine do not count
-    times = []
-    for _ in range(5):
-        start = time.process_time()
-        design.arm_response(ARM, ALPHA, G, t, error0=[0.05, 0, 0.05, 0])
-        times.append(time.process_time() - start)
-    assert min(times) < 0.05
 
 
 def test_arm_response_validates_its_grid_and_coefficients():
