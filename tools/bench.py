@@ -89,8 +89,9 @@ def main(paths: list[str]) -> int:
             print(f"{lab:<22} {m['explorer'][:40]:<40} {d['pointer_moves']:>3} {1e3 * d['pointer_median']:>7.1f} "
                   f"{1e3 * d['pointer_p90']:>7.1f} {1e3 * d['pointer_naive_median']:>7.1f} "
                   f"{d['pointer_naive_median'] / d['pointer_median']:>5.1f}x")
-        print("A drag of the first marker (or along the locus) in 3-pixel moves, out and back; naive: the naive "
-              "pattern at the same parameter values. Targets: median <= 30 ms, ratio >= 8.")
+        print("A drag of the first marker (or along the locus) in 2-pixel moves, out and back, counting the moves "
+              "that change a slider; naive: the naive pattern at the same parameter values. "
+              "Targets: median <= 30 ms, ratio >= 8.")
     print("\nLab execution, top to bottom in a fresh kernel")
     for lab, elapsed in runs:
         print(f"{lab:<24} {elapsed:6.1f} s")

@@ -164,12 +164,18 @@ def pointer_drag(explorer, naive, steps: int, slow_steps: int) -> dict | None:
     explorer.pointer.handle({"type": "mousedown", "dataX": x, "dataY": y, "buttons": 1})
     times, seen = [], []
     for k in range(steps):
-        offset = 3.0 * (k + 1 if k < steps // 2 else steps - k)     # out and back, 3 pixels a move
+        offset = 2.0 * (k + 1 if k < steps // 2 else steps - k)     # out and back, 2 pixels a move
+        before = explorer.values
         t0 = time.perf_counter()
         explorer.pointer.handle({"type": "mousemove", "dataX": x - offset, "dataY": y - 0.5 * offset,
                                  "buttons": 1})
-        times.append(time.perf_counter() - t0)
-        seen.append(explorer.values)
+        elapsed = time.perf_counter() - t0
+        if explorer.values != before:          # a move within one slider position draws nothing: not counted
+            times.append(elapsed)
+            seen.append(explorer.values)
+    if not times:
+        explorer.pointer.handle({"type": "mouseup"})
+        return None
     explorer.pointer.handle({"type": "mouseup"})
     slow = []
     for values in seen[:: max(1, len(seen) // slow_steps)][:slow_steps]:
