@@ -1,16 +1,24 @@
-"""Simulation of linear systems on a fixed time grid.
+"""Simulation of linear systems on a fixed time grid, and of nonlinear ones.
 
 :func:`simulate` is exact for inputs that are constant between grid points
 (steps, switching disturbances), like :func:`control.forced_response` with a
 zero-order hold, but it stops cleanly when an unstable system diverges: from the
 moment the state leaves a bound it returns ``nan`` instead of numbers near
 1e300, so a plot shows a clipped response and no overflow warning appears.
+
+Nonlinear plants: :func:`simulate_nonlinear` and :func:`simulate_feedback`
+(adaptive LSODA, to tight tolerances); for explorers that integrate on every
+slider move, :func:`integrate_rk4` (classic fixed-step Runge-Kutta on the grid,
+no step-size control, cost known in advance) and :func:`simulate_switched`
+(exact between grid points for a system that switches between affine modes,
+e.g. free motion and contact with a wall).
 """
 
 from __future__ import annotations
 
 from . import _threads  # noqa: F401  (one BLAS thread: see course_lib._threads)
 
+import math
 import warnings
 
 import control
@@ -20,7 +28,8 @@ import scipy.linalg
 
 from ._validate import finite, positive
 
-__all__ = ["time_grid", "step_input", "zoh_matrices", "simulate", "simulate_nonlinear", "simulate_feedback"]
+__all__ = ["time_grid", "step_input", "zoh_matrices", "simulate", "simulate_nonlinear", "simulate_feedback",
+           "integrate_rk4", "simulate_switched"]
 
 
 def time_grid(t_final: float, n_points: int = 601) -> np.ndarray:
@@ -273,3 +282,138 @@ def simulate_feedback(system: control.NonlinearIOSystem, law, t, x0, rtol: float
         if np.all(np.isfinite(states[:, k])):
             applied[:, k] = inputs(t[k], states[:, k])
     return states, applied
+
+
+def integrate_rk4(rhs, t, x0, substeps: int = 1, bound: float = 1e8) -> np.ndarray:
+    """States of ``x' = rhs(t, x)`` on the uniform grid ``t`` by the classic fourth-order Runge-Kutta method.
+
+    A fixed step costs four evaluations of ``rhs`` and nothing else: no error
+    estimate, no rejected steps, no start-up, so an explorer knows its cost in
+    advance (``4 * substeps * (len(t) - 1)`` evaluations). The global error is of
+    order ``h^4`` for a smooth ``rhs``, with ``h = dt / substeps``; choose ``h``
+    well below the fastest time constant (``omega h < 0.3`` keeps it near 1e-5
+    relative). The state travels as a list of floats, not a numpy array: for the
+    handful of states of the course's plants, numpy's per-operation overhead
+    would cost more than the arithmetic (2.5 times the time per step).
+
+    An input that switches at a grid point (a ramp that ends, a step) acts
+    from that point on, as in :func:`simulate`: the last stage of each step is
+    evaluated just before the step's end, so the step before the switch does
+    not see the new value.
+
+    Parameters
+    ----------
+    rhs : callable
+        ``rhs(t, x)`` gets the state as a list of floats (index it: ``x[0]``,
+        ``x[1]``; ``math.sin`` is the fast sine for one float) and returns ``x'``
+        as a sequence of floats. Several systems stacked into one state vector
+        are integrated in one pass.
+    t : array_like
+        Uniform, increasing time grid in s.
+    x0 : array_like
+        Initial state.
+    substeps : int, optional
+        Runge-Kutta steps per grid interval.
+    bound : float, optional
+        Magnitude of a state at which the solution counts as diverged: from
+        there on the states are ``nan``.
+
+    Returns
+    -------
+    numpy.ndarray
+        States, shape ``(n_states, len(t))``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0.0, 1.0, 11)
+    >>> x = integrate_rk4(lambda t, x: [-x[0]], t, [1.0])
+    >>> bool(abs(x[0, -1] - np.exp(-1.0)) < 1e-6)
+    True
+    """
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise ValueError("t must be a uniform, increasing 1-D time grid (use sim.time_grid).")
+    dt = t[1] - t[0]
+    if dt <= 0 or not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-12):
+        raise ValueError("t must be a uniform, increasing time grid (use sim.time_grid).")
+    if int(substeps) != substeps or substeps < 1:
+        raise ValueError(f"substeps must be a whole number of at least 1, got {substeps!r}.")
+    substeps = int(substeps)
+    x = [float(value) for value in np.asarray(x0, dtype=float).reshape(-1)]
+    if not all(math.isfinite(value) for value in x):
+        raise ValueError(f"x0 must be finite, got {x0!r}.")
+    h = float(dt) / substeps
+    half, sixth = h / 2, h / 6
+    times = t.tolist()
+    rows = [x]
+    for k in range(t.size - 1):
+        for step in range(substeps):
+            time = times[k] + step * h
+            end = times[k + 1] if step == substeps - 1 else time + h
+            k1 = rhs(time, x)
+            k2 = rhs(time + half, [a + half * b for a, b in zip(x, k1)])
+            k3 = rhs(time + half, [a + half * b for a, b in zip(x, k2)])
+            k4 = rhs(math.nextafter(end, time), [a + h * b for a, b in zip(x, k3)])
+            x = [a + sixth * (b1 + 2.0 * (b2 + b3) + b4) for a, b1, b2, b3, b4 in zip(x, k1, k2, k3, k4)]
+        if not all(abs(value) <= bound for value in x):     # also catches nan
+            break
+        rows.append(x)
+    states = np.full((t.size, len(rows[0])), np.nan)
+    states[:len(rows)] = rows
+    return states.T
+
+
+def simulate_switched(modes, mode_of, t, x0, bound: float = 1e8) -> tuple[np.ndarray, np.ndarray]:
+    """A system that switches between affine modes ``x' = A_h x + f_h``, on the uniform grid ``t``.
+
+    Each mode is integrated exactly over a grid interval (one matrix exponential
+    per mode, computed once); the mode of an interval is the one
+    ``mode_of(x)`` picks at its start. The only error is that a switch waits for
+    the next grid point: choose the grid fine against the fastest mode. This is
+    the hybrid form of lecture ix, ``x̄' = Ā(h) x̄`` with ``x̄ = (x, 1)`` and the
+    affine term in its last column.
+
+    Parameters
+    ----------
+    modes : sequence of (A, f)
+        For each mode ``h = 0, 1, ...`` its matrix ``A_h`` (n × n) and affine term ``f_h`` (n).
+    mode_of : callable
+        ``mode_of(x)`` returns the index of the mode for the state ``x``.
+    t : array_like
+        Uniform, increasing time grid in s.
+    x0 : array_like
+        Initial state.
+    bound : float, optional
+        Magnitude of a state at which the solution counts as diverged (``nan`` from then on).
+
+    Returns
+    -------
+    states : numpy.ndarray
+        Shape ``(n_states, len(t))``.
+    mode : numpy.ndarray
+        The mode of each grid point (int; -1 after divergence).
+    """
+    t = np.asarray(t, dtype=float)
+    dt = t[1] - t[0] if t.ndim == 1 and t.size >= 2 else 0.0
+    if dt <= 0 or not np.allclose(np.diff(t), dt, rtol=1e-6, atol=1e-12):
+        raise ValueError("t must be a uniform, increasing time grid (use sim.time_grid).")
+    x = np.asarray(x0, dtype=float).reshape(-1).copy()
+    n = x.size
+    steps = []
+    for A, f in modes:
+        A = np.asarray(A, dtype=float).reshape(n, n)
+        Ad, fd = zoh_matrices(A, np.asarray(f, dtype=float).reshape(n, 1), dt)
+        steps.append((Ad, fd[:, 0]))
+    states = np.full((t.size, n), np.nan)
+    mode = np.full(t.size, -1)
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(t.size):
+            if not np.all(np.abs(x) <= bound):
+                break
+            states[k] = x
+            h = int(mode_of(x))
+            mode[k] = h
+            Ad, fd = steps[h]
+            x = Ad @ x + fd
+    return states.T, mode

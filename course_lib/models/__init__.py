@@ -21,6 +21,7 @@ Modules, by the kind of plant:
 - :mod:`.joints` — flexible, compliant and elastic joints (two inertias and a spring)
 - :mod:`.pendulum` — the gravity pendulum (nonlinear)
 - :mod:`.hydraulics` — the valve-controlled cylinder, linear and nonlinear
+- :mod:`.robots` — the rigid joint under gravity, a two-link planar arm, a contact environment
 """
 
 from .. import _threads  # noqa: F401  (one BLAS thread: see course_lib._threads)
@@ -30,6 +31,7 @@ from .joints import (compliant_joint, elastic_joint, flexible_joint, flexible_jo
                      rigid_joint_velocity)
 from .pendulum import pendulum
 from .process import bath_tank, cruise_car
+from .robots import TwoLinkArm, Wall, contact_mass, rigid_joint, two_link_arm, wall
 
 __all__ = [
     "bath_tank",
@@ -43,4 +45,10 @@ __all__ = [
     "hydraulic_cylinder_nonlinear",
     "rigid_joint_velocity",
     "flexible_joint_velocity",
+    "rigid_joint",
+    "two_link_arm",
+    "TwoLinkArm",
+    "wall",
+    "Wall",
+    "contact_mass",
 ]
