@@ -13,7 +13,6 @@
 #     name: python3
 # ---
 
-
 # %% [markdown]
 # # Lab 09 — Motion-, force- and impedance-control in mechatronics and robotics
 #
