@@ -599,7 +599,7 @@ widgets.curve_explorer(
     joint_frame,
     {"omega0": widgets.Param(2.0, 15.0, 6.0, label="natural frequency ω0", unit="rad/s"),
      "delta": widgets.Param(0.3, 1.5, 1.0, label="damping δ"),
-     "m": widgets.Param(2.5, 10.0, 5.0, label="real link mass m", unit="kg"),
+     "m": widgets.Param(2.5, 10.0, 7.5, label="real link mass m", unit="kg"),
      "model": widgets.Choice({"feedforward for the real m": "actual", "feedforward for 5 kg": "nominal"},
                              "actual", label="feedforward")},
     [widgets.CurvesPanel([widgets.Curve("theta", "θ"), widgets.Curve("theta_ref", "θ_ref", "--")], "angle", "deg",
