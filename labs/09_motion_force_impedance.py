@@ -624,7 +624,9 @@ widgets.curve_explorer(
 # Draw the block diagram as a python-control interconnection of named blocks: the inertia ($\ddot\theta =
 # (u - B\dot\theta - \tau_g)/J$ and two integrators), the damping (a gain $B$ on $\dot\theta$) and the gravity
 # nonlinearity ($\tau_g = m g L\sin\theta$, a static `control.nlsys`). Define `joint_diagram` (input `u`, output
-# `theta`) and `u_80`, the constant torque whose equilibrium is $\theta^* = 80°$.
+# `theta`); test it with `theta_swing`, its $\theta$ (rad) on `task.t_swing` under the test torque
+# `task.swing_torque()` ($u = 20(1 - \cos\pi t)$ N m, a swing to about 56°, far beyond the small-angle range),
+# from rest at 0; and define `u_80`, the constant torque whose equilibrium is $\theta^* = 80°$.
 
 # %% exercise="09.task1" tags=["exercise"]
 # BEGIN SOLUTION
@@ -636,12 +638,13 @@ damping = control.nlsys(None, lambda t, x, u, p: B * u, inputs=["theta_dot"], ou
 gravity = control.nlsys(None, lambda t, x, u, p: m * g * L * np.sin(u), inputs=["theta"], outputs=["tau_g"],
                         name="gravity")
 joint_diagram = control.interconnect([inertia, damping, gravity], inputs=["u"], outputs=["theta"])
+theta_swing = control.input_output_response(joint_diagram, task.t_swing, task.swing_torque(), 0.0).outputs
 u_80 = m * g * L * np.sin(np.radians(80.0))
 # END SOLUTION
-print(f"u_80 = {u_80:.4g} N·m")
+print(f"test swing: up to {np.degrees(np.max(theta_swing)):.3g}°; u_80 = {u_80:.4g} N·m")
 
 # %% grade={"id": "09.task1", "points": 3} tags=["check"]
-lab09.task1(joint_diagram, u_80)
+lab09.task1(theta_swing, u_80)
 
 # %% [markdown]
 # **Why a step from 0 is not a small-signal experiment.** Under a constant $u < m g L$ the joint has two

@@ -8,6 +8,8 @@ import pytest
 
 from course_lib import models, sim
 from course_lib.checks import CheckFailed, lab09
+from course_lib.grading import as_graded
+from course_lib.grading.export import MAX_CALLS
 
 pytestmark = pytest.mark.unit
 
@@ -27,23 +29,44 @@ def diagram(J=J, B=B, gravity_sign=1.0, sine=np.sin, output_sign=1.0):
 
 
 U80 = M * G * L * math.sin(math.radians(80))
+T_SWING, TORQUE = TASK.t_swing, TASK.swing_torque()
 
 
-@pytest.mark.parametrize("system", [diagram(), models.rigid_joint()])
-def test_task1_accepts_a_diagram_or_the_model(system, capsys):
-    lab09.task1(system, U80)
+def swing(system):
+    """The student's route: ``control.input_output_response`` with its default tolerances."""
+    return control.input_output_response(system, T_SWING, TORQUE, 0.0).outputs
+
+
+def swing_rk4():
+    """Another route: the equation itself, integrated by fixed-step RK4."""
+    torque = lambda t: 0.5 * TASK.swing_peak * (1.0 - math.cos(math.pi * t))  # noqa: E731
+    return sim.integrate_rk4(lambda t, x: [x[1], (torque(t) - B * x[1] - M * G * L * math.sin(x[0])) / J],
+                             T_SWING, [0.0, 0.0], substeps=2)[0]
+
+
+@pytest.mark.parametrize("theta_swing", [
+    swing(diagram()), swing(models.rigid_joint()), swing_rk4(),
+    sim.simulate_feedback(models.rigid_joint(), lambda t, x: 0.5 * TASK.swing_peak * (1 - np.cos(np.pi * t)),
+                          T_SWING, [0.0, 0.0])[0][0],
+    control.input_output_response(diagram(), T_SWING, TORQUE, 0.0).outputs.reshape(1, -1)])
+def test_task1_accepts_the_diagram_simulated_by_any_route(theta_swing, capsys):
+    lab09.task1(theta_swing, U80)
     assert capsys.readouterr().out.startswith("✅")
 
 
 @pytest.mark.parametrize("answer, words", [
-    ((diagram(gravity_sign=-1.0), U80), "signs at the summing junction"),
-    ((diagram(sine=lambda u: np.sin(np.radians(u))), U80), "gravity block"),
-    ((diagram(output_sign=-1.0), U80), "other way"),
-    ((control.tf([1.0], [J, B, M * G * L]), U80), "theta of joint_diagram"),          # linearized about 0
-    ((diagram(), M * G * L * math.sin(80)), "radians"),
-    ((diagram(), M * G * L), "exactly 90°"),
-    ((diagram(), 40.0), "balance the gravity torque"),
-    (("joint", U80), "python-control system"),
+    ((swing(diagram(gravity_sign=-1.0)), U80), "signs at the summing junction"),
+    ((swing(diagram(sine=lambda u: np.sin(np.radians(u)))), U80), "gravity block"),
+    ((swing(diagram(output_sign=-1.0)), U80), "other way"),
+    ((control.forced_response(control.tf([1.0], [J, B, M * G * L]), T_SWING, TORQUE).outputs, U80),
+     "not a linearization"),                                                         # linearized about 0
+    ((swing(diagram(J=2 * J)), U80), "1/J"),
+    ((control.input_output_response(diagram(), T_SWING, TORQUE, 0.0).states, U80), "one signal"),
+    ((swing(diagram())[:100], U80), "points"),
+    ((swing(diagram()), M * G * L * math.sin(80)), "radians"),
+    ((swing(diagram()), M * G * L), "exactly 90°"),
+    ((swing(diagram()), 40.0), "balance the gravity torque"),
+    (("joint", U80), "array of numbers"),
 ])
 def test_task1_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
@@ -129,3 +152,39 @@ def test_task4_accepts_the_responses(capsys):
 def test_task4_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
         lab09.task4(*answer)
+
+
+# -- every right answer earns its points once it has made the grader's trip as data ---------------
+
+def test_every_check_passes_on_answers_as_the_grader_hands_them_over(capsys):
+    as_graded(lab09.task1, swing(diagram()), U80)
+    as_graded(lab09.task2, 3.6, 1.2)
+    for law in (law_reference, law_linearizing):
+        as_graded(lab09.task3, law)
+    as_graded(lab09.task4, UPDATED, STALE)
+    assert capsys.readouterr().out.count("✅") == 5
+
+
+def test_task3_calls_the_law_at_fewer_inputs_than_the_grader_records():
+    inputs = set()
+
+    def counting(t, x):
+        inputs.add((float(t), *map(float, x)))
+        return law_reference(t, x)
+
+    lab09.task3(counting)
+    assert len(inputs) <= MAX_CALLS
+
+
+def test_task3_still_names_a_mistake_after_the_trip():
+    with pytest.raises(CheckFailed, match="gravity feedforward"):
+        as_graded(lab09.task3, lambda t, x: law_reference(t, x) - M * G * L * np.sin(TASK.reference(t)[0]))
+
+
+def test_task3_simulation_agrees_with_solve_ivp():
+    from scipy.integrate import solve_ivp
+
+    t = sim.time_grid(TASK.t_final, TASK.check_points)
+    rhs = lambda time, x: [x[1], (law_reference(time, x) - B * x[1] - M * G * L * math.sin(x[0])) / J]  # noqa: E731
+    exact = solve_ivp(rhs, (0.0, TASK.t_final), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-12, max_step=0.01).y[0]
+    assert np.max(np.abs(TASK.response(law_reference, t=t) - exact)) < math.radians(1e-3)

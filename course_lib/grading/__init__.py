@@ -17,6 +17,7 @@ The command line (``course-lab release`` and ``course-lab grade``, see
 - :mod:`.recorder` — the pytest plugin that records each cell's outcome and the answers
 - :mod:`.export` and :mod:`.answers` — the answers as plain data (JSON and ``.npz``)
 - :mod:`.evaluate` — the trusted process that runs the instructor's checks on them
+- :mod:`.trip` — a check called on answers that made that trip, in one process (for check tests)
 - :mod:`.integrity` — hashes proving that the library, the lab and the submissions are unchanged
 - :mod:`.processes` — ending every process a run started
 - :mod:`.grade` — points and status of each submission, several at a time
@@ -39,6 +40,7 @@ _WHERE = {
     "ReleaseError": "release", "release_labs": "release",
     "RunOptions": "run",
     "Sandbox": "sandbox", "SandboxUnavailable": "sandbox",
+    "as_graded": "trip",
 }
 
 __all__ = sorted(_WHERE)

@@ -1,0 +1,43 @@
+"""``grading.as_graded``: a check called on answers as the grader hands them over, in one process."""
+
+import control
+import numpy as np
+import pytest
+
+from course_lib.grading import as_graded
+from course_lib.grading.answers import NotRecorded, Unsupported
+from course_lib.grading.export import MAX_CALLS
+
+pytestmark = pytest.mark.unit
+
+
+def received(*answers):
+    """A stand-in check that returns what it was given."""
+    return answers
+
+
+def test_numbers_arrays_and_linear_systems_arrive_as_themselves():
+    gain, signal, plant = as_graded(received, 2.5, np.linspace(0.0, 1.0, 5), control.tf([1.0], [1.0, 1.0]))
+    assert gain == 2.5 and np.array_equal(signal, np.linspace(0.0, 1.0, 5))
+    assert isinstance(plant, control.TransferFunction)
+
+
+def test_a_nonlinear_system_does_not_cross():
+    plant = control.nlsys(lambda t, x, u, p: -x + u, None, states=1, inputs=1, outputs=1, name="plant")
+    (arrived,) = as_graded(received, plant)
+    assert isinstance(arrived, Unsupported) and arrived.kind == "a nonlinear system"
+
+
+def test_a_function_replays_the_calls_the_check_made():
+    def check(f):
+        return [f(x) for x in np.linspace(0.0, 1.0, 11)]
+
+    assert as_graded(check, np.square) == check(np.square)
+
+
+def test_a_function_called_at_more_inputs_than_are_recorded_is_not_answered():
+    def check(f):
+        return [f(float(x)) for x in range(MAX_CALLS + 1)]
+
+    with pytest.raises(NotRecorded):
+        as_graded(check, lambda x: 2 * x)
