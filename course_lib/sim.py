@@ -364,6 +364,10 @@ def integrate_rk4(rhs, t, x0, substeps: int = 1, bound: float = 1e8) -> np.ndarr
     return states.T
 
 
+#: Most steps of one mode that :func:`simulate_switched` takes at once.
+_SWITCHED_SPAN = 128
+
+
 def simulate_switched(modes, mode_of, t, x0, bound: float = 1e8) -> tuple[np.ndarray, np.ndarray]:
     """A system that switches between affine modes ``x' = A_h x + f_h``, on the uniform grid ``t``.
 
@@ -400,20 +404,36 @@ def simulate_switched(modes, mode_of, t, x0, bound: float = 1e8) -> tuple[np.nda
         raise ValueError("t must be a uniform, increasing time grid (use sim.time_grid).")
     x = np.asarray(x0, dtype=float).reshape(-1).copy()
     n = x.size
+    # Up to `span` steps of one mode are taken at once: X[j] = Ad^j x + (Ad^(j-1) + ... + I) fd from
+    # powers computed once, and mode_of then only looks at the states (a loop of n x n products per step
+    # cost ten times as much, most of it numpy's per-call overhead).
+    span = min(_SWITCHED_SPAN, t.size)
     steps = []
     for A, f in modes:
         A = np.asarray(A, dtype=float).reshape(n, n)
         Ad, fd = zoh_matrices(A, np.asarray(f, dtype=float).reshape(n, 1), dt)
-        steps.append((Ad, fd[:, 0]))
+        powers, offsets = np.empty((span + 1, n, n)), np.empty((span + 1, n))
+        powers[0], offsets[0] = np.eye(n), 0.0
+        for j in range(span):
+            powers[j + 1] = Ad @ powers[j]
+            offsets[j + 1] = Ad @ offsets[j] + fd[:, 0]
+        steps.append((powers, offsets))
     states = np.full((t.size, n), np.nan)
     mode = np.full(t.size, -1)
+    k = 0
     with np.errstate(over="ignore", invalid="ignore"):
-        for k in range(t.size):
+        while k < t.size:
             if not np.all(np.abs(x) <= bound):
                 break
-            states[k] = x
             h = int(mode_of(x))
-            mode[k] = h
-            Ad, fd = steps[h]
-            x = Ad @ x + fd
+            powers, offsets = steps[h]
+            ahead = min(span, t.size - k)
+            X = powers[:ahead + 1] @ x + offsets[:ahead + 1]    # the states k, k+1, ... if h stays on
+            inside = np.all(np.abs(X) <= bound, axis=1)
+            j = 1
+            while j < ahead and inside[j] and int(mode_of(X[j])) == h:
+                j += 1
+            states[k:k + j] = X[:j]
+            mode[k:k + j] = h
+            k, x = k + j, X[j].copy()
     return states.T, mode
