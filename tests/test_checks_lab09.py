@@ -73,49 +73,87 @@ def test_task1_names_the_usual_mistakes(answer, words):
         lab09.task1(*answer)
 
 
-@pytest.mark.parametrize("answer", [(3.6, 1.2), (J * 36, 2 * 6 * J), (np.float64(3.6), np.array(1.2))])
-def test_task2_accepts_the_gains(answer, capsys):
+@pytest.mark.parametrize("answer", [(3.6, 1.15), (3.6, 1.2), (J * 36, 2 * 6 * J - B), (J * 36, 2 * 6 * J),
+                                    (np.float64(3.6), np.array(1.2))])
+def test_task2_accepts_either_derivative_gain(answer, capsys):
     lab09.task2(*answer)
     assert capsys.readouterr().out.startswith("✅")
 
 
 @pytest.mark.parametrize("answer, words", [
     ((36.0, 1.2), "omega0² alone"),
+    ((6.0, 1.2), "omega0 itself"),
+    ((3.0, 1.2), "units"),
     ((3.6, 12.0), "without the inertia"),
-    ((3.6, 1.2 - B), "damping B subtracted"),
-    ((3.6, 0.6), "compare J s²"),
-    (("3.6", "x"), "K_D"),
+    ((3.6, 0.6), "factor 2"),
+    ((3.6, 0.9), "B \\+ K_D"),
+    (("3.6", "1.2"), "text"),
+    ((3.6, "x"), "text"),
 ])
 def test_task2_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
         lab09.task2(*answer)
 
 
-def law_reference(t, x, m_model=M):
+def test_task2_hints_do_not_state_the_design_polynomial():
+    for answer in ((3.0, 1.2), (3.6, 0.9)):
+        with pytest.raises(CheckFailed) as failure:
+            lab09.task2(*answer)
+        assert "J (s²" not in str(failure.value) and "J s²" not in str(failure.value)
+
+
+def law_reference(t, x, m_model=M, K_D=1.15):
     theta_ref, rate, acceleration = TASK.reference(t)
     return (J * acceleration + B * rate + m_model * G * L * np.sin(theta_ref)
-            + 3.6 * (theta_ref - x[0]) + 1.2 * (rate - x[1]))
+            + 3.6 * (theta_ref - x[0]) + K_D * (rate - x[1]))
 
 
-def law_linearizing(t, x):
+def law_linearizing(t, x, m_model=M):
     """Feedback linearization: gravity and damping cancelled on the measured state."""
     theta_ref, rate, acceleration = TASK.reference(t)
     return (J * (acceleration + 12.0 * (rate - x[1]) + 36.0 * (theta_ref - x[0])) + B * x[1]
-            + M * G * L * np.sin(x[0]))
+            + m_model * G * L * np.sin(x[0]))
 
 
-@pytest.mark.parametrize("law", [law_reference, law_linearizing,
+@pytest.mark.parametrize("law", [law_reference, lambda t, x: law_reference(t, x, K_D=1.2), law_linearizing,
                                  lambda t, x: np.array([law_reference(t, x)])])
 def test_task3_accepts_feedforward_or_feedback_linearization(law, capsys):
     lab09.task3(law)
     assert capsys.readouterr().out.startswith("✅")
 
 
-@pytest.mark.parametrize("law, words", [
-    (lambda t, x: law_reference(t, x) - M * G * L * np.sin(TASK.reference(t)[0]), "gravity feedforward"),
-    (lambda t, x: law_reference(t, x) + 2.4 * (TASK.reference(t)[0] - x[0]), "gains"),
-    (lambda t, x: law_reference(t, x) - M * G * L * np.sin(TASK.reference(t)[0])
-     + M * G * L * np.sin(math.radians(1) * TASK.reference(t)[0]), "theta under law"),
+def law_degrees(t, x):
+    """The reference turned into degrees, the state left in rad."""
+    theta_ref, rate, acceleration = (np.degrees(value) for value in TASK.reference(t))
+    return (J * acceleration + B * rate + M * G * L * np.sin(np.radians(theta_ref))
+            + 3.6 * (theta_ref - x[0]) + 1.15 * (rate - x[1]))
+
+
+def law_with(gravity=np.sin, damping=B, m_model=M, sign=1.0):
+    def law(t, x):
+        theta_ref, rate, acceleration = TASK.reference(t)
+        return (J * acceleration + damping * rate + m_model * G * L * gravity(theta_ref)
+                + sign * (3.6 * (theta_ref - x[0]) + 1.15 * (rate - x[1])))
+    return law
+
+
+TASK3_MISTAKES = [
+    (law_with(gravity=lambda angle: 0.0), "gravity feedforward m g L sin\\(theta_ref\\) is missing"),
+    (law_with(damping=0.0), "damping feedforward is missing"),
+    (law_with(gravity=np.cos), "cosine"),
+    (law_with(gravity=lambda angle: np.sin(np.degrees(angle))), "sine of an angle in degrees"),
+    (law_degrees, "reference in degrees"),
+    (law_with(sign=-1.0), "pushes theta away"),
+    (law_with(m_model=2 * M), "mass of 10 kg"),
+    (law_with(m_model=1.1 * M), "mass of 5.5 kg"),
+    (lambda t, x: law_reference(t, x) + 2.4 * (TASK.reference(t)[0] - x[0]), "stiffness"),
+    (lambda t, x: law_reference(t, x) + 32.4 * (TASK.reference(t)[0] - x[0]), "omega0² alone"),
+    (lambda t, x: law_reference(t, x) + 0.6 * (TASK.reference(t)[1] - x[1]), "damping -du/dtheta'"),
+    (lambda t, x: law_reference(t, x) + 0.5, "off by 0.5 N·m"),
+]
+
+
+@pytest.mark.parametrize("law, words", TASK3_MISTAKES + [
     (lambda t, x: [1.0, 2.0], "one torque"),
     (lambda t: 0.0, "failed"),
     (3.0, "function"),
@@ -125,44 +163,86 @@ def test_task3_names_the_usual_mistakes(law, words):
         lab09.task3(law)
 
 
-def responses():
+@pytest.mark.parametrize("law, words", TASK3_MISTAKES)
+def test_task3_names_the_mistakes_after_the_trip(law, words):
+    with pytest.raises(CheckFailed, match=words):
+        as_graded(lab09.task3, law)
+
+
+def test_task3_hints_do_not_state_the_feedforward():
+    for law, _ in TASK3_MISTAKES:
+        with pytest.raises(CheckFailed) as failure:
+            lab09.task3(law)
+        assert "J theta_ref'' + B theta_ref'" not in str(failure.value)
+
+
+def responses(law=law_reference, **options):
     heavy = models.rigid_joint(m=2 * M)
-    updated = sim.simulate_feedback(heavy, lambda t, x: law_reference(t, x, 2 * M), TASK.t, [0.0, 0.0])[0][0]
-    stale = sim.simulate_feedback(heavy, law_reference, TASK.t, [0.0, 0.0])[0][0]
-    nominal = sim.simulate_feedback(models.rigid_joint(), law_reference, TASK.t, [0.0, 0.0])[0][0]
-    return updated, stale, nominal
+    updated = sim.simulate_feedback(heavy, lambda t, x: law(t, x, m_model=2 * M, **options), TASK.t, [0.0, 0.0])[0][0]
+    stale = sim.simulate_feedback(heavy, lambda t, x: law(t, x, **options), TASK.t, [0.0, 0.0])[0][0]
+    return updated, stale
 
 
-UPDATED, STALE, NOMINAL = responses()
+def law_without_damping_feedforward(t, x, m_model=M):
+    return law_reference(t, x, m_model) - B * TASK.reference(t)[1]
 
 
-def test_task4_accepts_the_responses(capsys):
-    lab09.task4(UPDATED, STALE)
-    lab09.task4(list(UPDATED), STALE.reshape(1, -1))
-    assert capsys.readouterr().out.count("✅") == 2
+UPDATED, STALE = responses()
+NOMINAL = sim.simulate_feedback(models.rigid_joint(), law_reference, TASK.t, [0.0, 0.0])[0][0]
 
 
-@pytest.mark.parametrize("answer, words", [
+def solve_ivp_pair(K_D=1.15, **tolerances):
+    from scipy.integrate import solve_ivp
+
+    def run(m_model):
+        rhs = lambda t, x: [x[1], (law_reference(t, x, m_model, K_D) - B * x[1] - 2 * M * G * L * math.sin(x[0])) / J]  # noqa: E731
+        return solve_ivp(rhs, (0.0, TASK.t_final), [0.0, 0.0], t_eval=TASK.t, **tolerances).y[0]
+    return run(2 * M), run(M)
+
+
+TASK4_RIGHT = [(UPDATED, STALE), (list(UPDATED), STALE.reshape(1, -1)), responses(K_D=1.2),
+               responses(law_linearizing), solve_ivp_pair(rtol=1e-6), solve_ivp_pair(1.2, rtol=1e-8, atol=1e-10)]
+
+
+@pytest.mark.parametrize("answer", TASK4_RIGHT)
+def test_task4_accepts_the_responses_of_every_route(answer, capsys):
+    lab09.task4(*answer)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+TASK4_MISTAKES = [
     ((STALE, UPDATED), "swapped"),
     ((NOMINAL, STALE), "old mass: double m in the plant"),
     ((UPDATED, UPDATED), "keep the feedforward at the old"),
     ((UPDATED, NOMINAL), "theta_stale"),
-    ((UPDATED[:100], STALE), "theta_updated"),
-])
+    (responses(law_without_damping_feedforward), "damping feedforward"),
+    (solve_ivp_pair(K_D=1.2), "tighten your integrator"),          # solve_ivp's default rtol = 1e-3
+]
+
+
+@pytest.mark.parametrize("answer, words", TASK4_MISTAKES + [((UPDATED[:100], STALE), "theta_updated")])
 def test_task4_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
         lab09.task4(*answer)
+
+
+@pytest.mark.parametrize("answer, words", TASK4_MISTAKES)
+def test_task4_names_the_mistakes_after_the_trip(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        as_graded(lab09.task4, *answer)
 
 
 # -- every right answer earns its points once it has made the grader's trip as data ---------------
 
 def test_every_check_passes_on_answers_as_the_grader_hands_them_over(capsys):
     as_graded(lab09.task1, swing(diagram()), U80)
-    as_graded(lab09.task2, 3.6, 1.2)
-    for law in (law_reference, law_linearizing):
+    for gains in ((3.6, 1.15), (3.6, 1.2)):
+        as_graded(lab09.task2, *gains)
+    for law in (law_reference, lambda t, x: law_reference(t, x, K_D=1.2), law_linearizing):
         as_graded(lab09.task3, law)
-    as_graded(lab09.task4, UPDATED, STALE)
-    assert capsys.readouterr().out.count("✅") == 5
+    for answer in TASK4_RIGHT:
+        as_graded(lab09.task4, *answer)
+    assert capsys.readouterr().out.count("✅") == 6 + len(TASK4_RIGHT)
 
 
 def test_task3_calls_the_law_at_fewer_inputs_than_the_grader_records():
@@ -174,11 +254,6 @@ def test_task3_calls_the_law_at_fewer_inputs_than_the_grader_records():
 
     lab09.task3(counting)
     assert len(inputs) <= MAX_CALLS
-
-
-def test_task3_still_names_a_mistake_after_the_trip():
-    with pytest.raises(CheckFailed, match="gravity feedforward"):
-        as_graded(lab09.task3, lambda t, x: law_reference(t, x) - M * G * L * np.sin(TASK.reference(t)[0]))
 
 
 def test_task3_simulation_agrees_with_solve_ivp():
