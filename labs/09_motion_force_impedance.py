@@ -120,11 +120,13 @@ print(f"impact velocity F_ref / B = {F_ref / B_a:.3g} m/s (reached after a few J
 # $x_w = 5$ cm with $K = 2\cdot 10^4$ N/m; position control towards $X^{ref} = 10$ cm (behind the wall); in
 # contact the force control $u = F^{ref} + k_f(F^{ref} - F) - K_v \dot x$ with $F^{ref} = 10$ N, $k_f = 1$
 # and a damping injection $K_v = 40$ N s/m (without it the contact rings: $\delta$ of the contact would be
-# $B/(2\sqrt{J(1+k_f)K}) \approx 0.005$). `sim.simulate_switched` integrates each mode exactly between grid
+# $B/(2\sqrt{J(1+k_f)K})$, printed below). `sim.simulate_switched` integrates each mode exactly between grid
 # points and picks the mode at each grid point:
 
 # %%
 x_w, X_ref, k_f, K_v = 0.05, 0.10, 1.0, 40.0
+print(f"contact damping δ: without K_v {B_a / (2 * math.sqrt(J_a * (1 + k_f) * K_wall)):.2g}, "
+      f"with K_v = {K_v:g} N s/m {(B_a + K_v) / (2 * math.sqrt(J_a * (1 + k_f) * K_wall)):.2g}")
 # x_e = (x, x_dot); position mode: J x'' = -B x' + Kp (X_ref - x) - Kd x'
 A_position = np.array([[0.0, 1.0], [-Kp_a / J_a, -(B_a + Kd_a) / J_a]])
 f_position = np.array([0.0, Kp_a * X_ref / J_a])
@@ -278,12 +280,24 @@ def impedance_frame(M_d, B_d, K_d, K_e):
         {"x": (t_imp, 100 * states[0]), "x_d": (t_imp, 100 * states[2]),
          "wall": (t_imp[[0, -1]], np.array([100 * x_e, 100 * x_e])),
          "F": (t_imp, force), "a_x": (t_imp, acceleration)},
-        {"peak force": f"{force.max():.3g} N", "steady force": f"{force[-1]:.3g} N",
+        {"peak force": f"{force.max():.3g} N", "force at 1.5 s": f"{force[-1]:.3g} N",
          "two springs in series": f"{K_d * K_e / (K_d + K_e) * (X_target - x_e):.3g} N",
          "penetration": f"{1e3 * max(states[0].max() - x_e, 0.0):.3g} mm",
          "contact damping δ": f"{zeta_contact:.2g}",
          "in contact from": f"{t_imp[np.argmax(contact)]:.3g} s" if contact.any() else "no contact"},
-        banner="" if contact.any() else "no contact: the wall is not reached")
+        banner=impedance_banner(contact, force))
+
+
+def impedance_banner(contact, force):
+    """Whether the contact is reached, kept and settled by the end of the run."""
+    if not contact.any():
+        return "no contact: the wall is not reached"
+    if not contact[-1]:
+        return "contact lost: the robot bounced off the wall"
+    late = force[t_imp >= t_imp[-1] - 0.2]
+    if np.ptp(late) > 0.02 * max(abs(late[-1]), 1e-9):
+        return "not settled by 1.5 s: the force is still changing"
+    return ""
 
 
 widgets.curve_explorer(
@@ -557,7 +571,8 @@ plt.show()
 #
 # The joint of the hands-on session below, $J\ddot\theta + B\dot\theta + m g L \sin\theta = u$, follows the ramp
 # $\theta_{ref} = 45°/\text{s}\cdot t$ up to 90° under $u = J\ddot\theta_{ref} + B\dot\theta_{ref} + m_{model} g L\sin\theta_{ref}
-# + K_P(\theta_{ref} - \theta) + K_D(\dot\theta_{ref} - \dot\theta)$ with $K_P = J\omega_0^2$, $K_D = 2\delta\omega_0 J$.
+# + K_P(\theta_{ref} - \theta) + K_D(\dot\theta_{ref} - \dot\theta)$ with $K_P = J\omega_0^2$, $K_D = 2\delta\omega_0 J - B$
+# ($\delta$ and $\omega_0$ of the error at 90°, see task 2).
 # Move $\omega_0$, $\delta$ and the link's real mass $m$; the feedforward uses either the real mass or the nominal
 # 5 kg. The simulation is a fixed-step Runge–Kutta integration (`sim.integrate_rk4`, 10 ms steps, within
 # $10^{-4}$ rad of an adaptive solver at tight tolerances — see the tests).
@@ -571,7 +586,7 @@ theta_ref_joint = np.degrees(ref_angle)
 
 def joint_frame(omega0, delta, m, model):
     m_model = m if model == "actual" else task.m
-    K_P, K_D = task.J * omega0**2, 2 * delta * omega0 * task.J
+    K_P, K_D = task.J * omega0**2, 2 * delta * omega0 * task.J - task.B
     J, B, gravity_plant, gravity_model = task.J, task.B, m * task.g * task.L, m_model * task.g * task.L
     reference = task.reference
 
@@ -592,7 +607,19 @@ def joint_frame(omega0, delta, m, model):
         {"K_P": f"{K_P:.3g} N·m/rad", "K_D": f"{K_D:.3g} N·m·s/rad",
          "largest error": f"{np.abs(error).max():.3g}°", "final error": f"{error[-1] + 0.0:.3g}°",
          "gravity torque at 90°": f"{gravity_plant:.3g} N·m", "peak torque": f"{np.abs(torque).max():.3g} N·m"},
-        banner="" if abs(error[-1]) < 5 else "the joint sags: feedforward for the wrong mass, feedback too soft")
+        banner=joint_banner(theta, error, m_model, m))
+
+
+def joint_banner(theta, error, m_model, m):
+    """What went wrong, read from the motion: over the top, sagging, or overshooting."""
+    if np.max(theta) > 180.0:
+        cause = "feedforward too heavy" if m_model > m else "feedback too soft"
+        return f"over the top ({np.max(theta):.0f}°): {cause}"
+    if error[-1] > 5.0:
+        return "the joint sags: feedforward for too little mass"
+    if abs(error[-1]) > 5.0:
+        return "the joint settles above 90°"
+    return ""
 
 
 widgets.curve_explorer(
@@ -649,13 +676,14 @@ lab09.task1(theta_swing, u_80)
 # %% [markdown]
 # **Why a step from 0 is not a small-signal experiment.** Under a constant $u < m g L$ the joint has two
 # equilibria, $\theta^* = \arcsin(u/mgL)$ (stable) and $180° - \theta^*$ (unstable). A step from rest at 0° to
-# $u_{80}$ swings the lightly damped link ($B/(2\sqrt{J\,mgL\cos\theta^*}) \approx 0.04$) far beyond 80°, past the
+# $u_{80}$ swings the lightly damped link ($\delta = B/(2\sqrt{J\,mgL\cos\theta^*})$, printed below) far beyond 80°, past the
 # unstable equilibrium at 100° — and over the top: it never settles near 80°. Near 90° the local stiffness
 # $m g L\cos\theta^*$ vanishes, so the small-signal gain $\Delta\theta/\Delta u = 1/(mgL\cos\theta^*)$ grows
 # without bound; an open-loop step "to about 90°" only works as a small step from the equilibrium itself:
 
 # %%
 joint = models.rigid_joint()
+print(f"open-loop damping at 80°: δ = {B / (2 * math.sqrt(J * m * g * L * math.cos(math.radians(80.0)))):.2g}")
 t_open = sim.time_grid(8.0, 801)
 fig, (ax_big, ax_small) = plt.subplots(1, 2, figsize=(10.0, 3.2))
 from_rest = sim.simulate_nonlinear(joint, t_open, [0.0, 0.0], u=u_80)[0]
@@ -678,17 +706,31 @@ print(f"from rest: the link passes 100° at t = {t_open[np.argmax(from_rest > np
 # %% [markdown]
 # ### Task 2 — feedforward and the PD design
 #
-# The feedforward $u_{ff} = J\ddot\theta_{ref} + B\dot\theta_{ref} + m g L\sin\theta_{ref}$ cancels damping and gravity
-# along the reference, so that with $u = u_{ff} + K_P e + K_D\dot e$ ($e = \theta_{ref} - \theta$) the error obeys,
-# near the reference, $J\ddot e + K_D\dot e + K_P e \approx 0$. Compare with $J(s^2 + 2\delta\omega_0 s + \omega_0^2)$
-# and define `K_P` and `K_D` for $\delta = 1$, $\omega_0 = 6$ rad/s (numbers).
+# The feedforward $u_{ff} = J\ddot\theta_{ref} + B\dot\theta_{ref} + m g L\sin\theta_{ref}$ supplies the torque that
+# damping and gravity need *along the reference*. With $u = u_{ff} + K_P e + K_D\dot e$ ($e = \theta_{ref} - \theta$)
+# and $J\ddot\theta = u - B\dot\theta - mgL\sin\theta$, linearizing about the reference gives
+#
+# $$J\ddot e + (B + K_D)\,\dot e + (K_P + m g L\cos\theta_{ref})\, e \approx 0:$$
+#
+# the feedforward $B\dot\theta_{ref}$ does not remove $B\dot\theta$ from the error dynamics, and the gravity
+# stiffness $mgL\cos\theta_{ref}$ stays (49 N m/rad at 0°, zero at 90°). So $\delta = 1$, $\omega_0 = 6$ rad/s hold
+# exactly where the ramp ends, at 90°, with $K_P = J\omega_0^2$ and $2\delta\omega_0 = (B + K_D)/J$ — the formula
+# of section 1.1. Near 0° the same gains give a faster, lightly damped local loop (the ringing at the start of
+# task 3). Exactly $J\ddot e + K_D\dot e + K_P e = 0$ everywhere needs the cancellation on the *measured* state,
+# $u = J(\ddot\theta_{ref} + \dots) + B\dot\theta + mgL\sin\theta$ (feedback linearization, section 3); then
+# $K_D = 2\delta\omega_0 J$. The check accepts both $K_D$ (it says which you chose).
+#
+# Define `K_P` and `K_D` for $\delta = 1$, $\omega_0 = 6$ rad/s (numbers).
 
 # %% exercise="09.task2" tags=["exercise"]
 # BEGIN SOLUTION
 K_P = J * task.omega0**2
-K_D = 2 * task.delta * task.omega0 * J
+K_D = 2 * task.delta * task.omega0 * J - B
 # END SOLUTION
 print(f"K_P = {K_P:.3g} N·m/rad, K_D = {K_D:.3g} N·m·s/rad")
+local_omega = math.sqrt((K_P + m * g * L) / J)
+print(f"the error's local loop at 0°: ω = {local_omega:.3g} rad/s, δ = {(B + K_D) / (2 * local_omega * J):.2g}; "
+      f"at 90°: ω = {math.sqrt(K_P / J):.3g} rad/s, δ = {(B + K_D) / (2 * math.sqrt(K_P / J) * J):.2g}")
 
 # %% grade={"id": "09.task2", "points": 2} tags=["check"]
 lab09.task2(K_P, K_D)
@@ -725,8 +767,14 @@ lab09.task3(law)
 # ### Task 4 — twice the mass
 #
 # Double $m$ in the plant. Simulate the ramp (i) with the feedforward updated to $2m$ — `theta_updated` —
-# and (ii) with the feedforward still computed for the old $m$ — `theta_stale` (both on `task.t`, same gains).
+# and (ii) with the feedforward still computed for the old $m$ — `theta_stale` (both on `task.t`, same gains,
+# the law of task 3; feedback linearization with its model mass updated and not is accepted as well).
 # What does the error become, and why?
+#
+# Underestimating the mass lets the joint sag. Overestimating it is worse: at 90° the gravity stiffness is zero,
+# and once the link overshoots 90° by $2K_P/(mgL)$ (8.4°) the leftover torque pulls it over the top; with the
+# feedforward for more than $m + K_P^2/(2 m g^2 L^2)$ (0.27 % too much, printed below) there is no equilibrium
+# near 90° at all — try it in the explorer of section 6 with the feedforward for 5 kg and a lighter link.
 
 # %% exercise="09.task4" tags=["exercise"]
 # BEGIN SOLUTION
@@ -754,6 +802,8 @@ sag = np.degrees(task.theta_ref()[-1] - theta_stale[-1])
 print(f"updated: largest error {np.degrees(np.max(np.abs(task.theta_ref() - theta_updated))):.2g}°; "
       f"stale: final error {sag:.3g}°; the missing gravity torque at 90° is m g L = {m * g * L:.3g} N·m "
       f"against a feedback stiffness K_P = {K_P:.3g} N·m/rad")
+print(f"a feedforward for more than m + K_P² / (2 m g² L²) = {m + K_P**2 / (2 * m * g**2 * L**2):.4g} kg "
+      f"({100 * K_P**2 / (2 * m**2 * g**2 * L**2):.2g} % too much) leaves no equilibrium near 90°")
 
 # %% grade={"id": "09.task4", "points": 3} tags=["check"]
 lab09.task4(theta_updated, theta_stale)
