@@ -1,0 +1,265 @@
+"""Lab 09's checks: every correct route passes, the usual mistakes fail with a hint that names them."""
+
+import math
+
+import control
+import numpy as np
+import pytest
+
+from course_lib import models, sim
+from course_lib.checks import CheckFailed, lab09
+from course_lib.grading import as_graded
+from course_lib.grading.export import MAX_CALLS
+
+pytestmark = pytest.mark.unit
+
+TASK = lab09.TASK
+J, B, M, L, G = TASK.J, TASK.B, TASK.m, TASK.L, TASK.g
+
+
+def diagram(J=J, B=B, gravity_sign=1.0, sine=np.sin, output_sign=1.0):
+    inertia = control.nlsys(lambda t, x, u, p: np.array([x[1], (u[0] - u[1] - u[2]) / J]),
+                            lambda t, x, u, p: x, states=["theta", "theta_dot"], inputs=["u", "tau_B", "tau_g"],
+                            outputs=["theta", "theta_dot"], name="inertia")
+    damping = control.nlsys(None, lambda t, x, u, p: B * u, inputs=["theta_dot"], outputs=["tau_B"], name="damping")
+    gravity = control.nlsys(None, lambda t, x, u, p: gravity_sign * M * G * L * sine(u), inputs=["theta"],
+                            outputs=["tau_g"], name="gravity")
+    flip = control.nlsys(None, lambda t, x, u, p: output_sign * u, inputs=["theta"], outputs=["y"], name="out")
+    return control.interconnect([inertia, damping, gravity, flip], inputs=["u"], outputs=["y"])
+
+
+U80 = M * G * L * math.sin(math.radians(80))
+T_SWING, TORQUE = TASK.t_swing, TASK.swing_torque()
+
+
+def swing(system):
+    """The student's route: ``control.input_output_response`` with its default tolerances."""
+    return control.input_output_response(system, T_SWING, TORQUE, 0.0).outputs
+
+
+def swing_rk4():
+    """Another route: the equation itself, integrated by fixed-step RK4."""
+    torque = lambda t: 0.5 * TASK.swing_peak * (1.0 - math.cos(math.pi * t))  # noqa: E731
+    return sim.integrate_rk4(lambda t, x: [x[1], (torque(t) - B * x[1] - M * G * L * math.sin(x[0])) / J],
+                             T_SWING, [0.0, 0.0], substeps=2)[0]
+
+
+@pytest.mark.parametrize("theta_swing", [
+    swing(diagram()), swing(models.rigid_joint()), swing_rk4(),
+    sim.simulate_feedback(models.rigid_joint(), lambda t, x: 0.5 * TASK.swing_peak * (1 - np.cos(np.pi * t)),
+                          T_SWING, [0.0, 0.0])[0][0],
+    control.input_output_response(diagram(), T_SWING, TORQUE, 0.0).outputs.reshape(1, -1)])
+def test_task1_accepts_the_diagram_simulated_by_any_route(theta_swing, capsys):
+    lab09.task1(theta_swing, U80)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+@pytest.mark.parametrize("answer, words", [
+    ((swing(diagram(gravity_sign=-1.0)), U80), "signs at the summing junction"),
+    ((swing(diagram(sine=lambda u: np.sin(np.radians(u)))), U80), "gravity block"),
+    ((swing(diagram(output_sign=-1.0)), U80), "other way"),
+    ((control.forced_response(control.tf([1.0], [J, B, M * G * L]), T_SWING, TORQUE).outputs, U80),
+     "not a linearization"),                                                         # linearized about 0
+    ((swing(diagram(J=2 * J)), U80), "1/J"),
+    ((control.input_output_response(diagram(), T_SWING, TORQUE, 0.0).states, U80), "one signal"),
+    ((swing(diagram())[:100], U80), "points"),
+    ((swing(diagram()), M * G * L * math.sin(80)), "radians"),
+    ((swing(diagram()), M * G * L), "exactly 90°"),
+    ((swing(diagram()), 40.0), "balance the gravity torque"),
+    (("joint", U80), "array of numbers"),
+])
+def test_task1_names_the_usual_mistakes(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        lab09.task1(*answer)
+
+
+@pytest.mark.parametrize("answer", [(3.6, 1.15), (3.6, 1.2), (J * 36, 2 * 6 * J - B), (J * 36, 2 * 6 * J),
+                                    (np.float64(3.6), np.array(1.2))])
+def test_task2_accepts_either_derivative_gain(answer, capsys):
+    lab09.task2(*answer)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+@pytest.mark.parametrize("answer, words", [
+    ((36.0, 1.2), "omega0² alone"),
+    ((6.0, 1.2), "omega0 itself"),
+    ((3.0, 1.2), "units"),
+    ((3.6, 12.0), "without the inertia"),
+    ((3.6, 0.6), "factor 2"),
+    ((3.6, 0.9), "B \\+ K_D"),
+    (("3.6", "1.2"), "text"),
+    ((3.6, "x"), "text"),
+])
+def test_task2_names_the_usual_mistakes(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        lab09.task2(*answer)
+
+
+def test_task2_hints_do_not_state_the_design_polynomial():
+    for answer in ((3.0, 1.2), (3.6, 0.9)):
+        with pytest.raises(CheckFailed) as failure:
+            lab09.task2(*answer)
+        assert "J (s²" not in str(failure.value) and "J s²" not in str(failure.value)
+
+
+def law_reference(t, x, m_model=M, K_D=1.15):
+    theta_ref, rate, acceleration = TASK.reference(t)
+    return (J * acceleration + B * rate + m_model * G * L * np.sin(theta_ref)
+            + 3.6 * (theta_ref - x[0]) + K_D * (rate - x[1]))
+
+
+def law_linearizing(t, x, m_model=M):
+    """Feedback linearization: gravity and damping cancelled on the measured state."""
+    theta_ref, rate, acceleration = TASK.reference(t)
+    return (J * (acceleration + 12.0 * (rate - x[1]) + 36.0 * (theta_ref - x[0])) + B * x[1]
+            + m_model * G * L * np.sin(x[0]))
+
+
+@pytest.mark.parametrize("law", [law_reference, lambda t, x: law_reference(t, x, K_D=1.2), law_linearizing,
+                                 lambda t, x: np.array([law_reference(t, x)])])
+def test_task3_accepts_feedforward_or_feedback_linearization(law, capsys):
+    lab09.task3(law)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+def law_degrees(t, x):
+    """The reference turned into degrees, the state left in rad."""
+    theta_ref, rate, acceleration = (np.degrees(value) for value in TASK.reference(t))
+    return (J * acceleration + B * rate + M * G * L * np.sin(np.radians(theta_ref))
+            + 3.6 * (theta_ref - x[0]) + 1.15 * (rate - x[1]))
+
+
+def law_with(gravity=np.sin, damping=B, m_model=M, sign=1.0):
+    def law(t, x):
+        theta_ref, rate, acceleration = TASK.reference(t)
+        return (J * acceleration + damping * rate + m_model * G * L * gravity(theta_ref)
+                + sign * (3.6 * (theta_ref - x[0]) + 1.15 * (rate - x[1])))
+    return law
+
+
+TASK3_MISTAKES = [
+    (law_with(gravity=lambda angle: 0.0), "gravity feedforward m g L sin\\(theta_ref\\) is missing"),
+    (law_with(damping=0.0), "damping feedforward is missing"),
+    (law_with(gravity=np.cos), "cosine"),
+    (law_with(gravity=lambda angle: np.sin(np.degrees(angle))), "sine of an angle in degrees"),
+    (law_degrees, "reference in degrees"),
+    (law_with(sign=-1.0), "pushes theta away"),
+    (law_with(m_model=2 * M), "mass of 10 kg"),
+    (law_with(m_model=1.1 * M), "mass of 5.5 kg"),
+    (lambda t, x: law_reference(t, x) + 2.4 * (TASK.reference(t)[0] - x[0]), "stiffness"),
+    (lambda t, x: law_reference(t, x) + 32.4 * (TASK.reference(t)[0] - x[0]), "omega0² alone"),
+    (lambda t, x: law_reference(t, x) + 0.6 * (TASK.reference(t)[1] - x[1]), "damping -du/dtheta'"),
+    (lambda t, x: law_reference(t, x) + 0.5, "off by 0.5 N·m"),
+]
+
+
+@pytest.mark.parametrize("law, words", TASK3_MISTAKES + [
+    (lambda t, x: [1.0, 2.0], "one torque"),
+    (lambda t: 0.0, "failed"),
+    (3.0, "function"),
+])
+def test_task3_names_the_usual_mistakes(law, words):
+    with pytest.raises(CheckFailed, match=words):
+        lab09.task3(law)
+
+
+@pytest.mark.parametrize("law, words", TASK3_MISTAKES)
+def test_task3_names_the_mistakes_after_the_trip(law, words):
+    with pytest.raises(CheckFailed, match=words):
+        as_graded(lab09.task3, law)
+
+
+def test_task3_hints_do_not_state_the_feedforward():
+    for law, _ in TASK3_MISTAKES:
+        with pytest.raises(CheckFailed) as failure:
+            lab09.task3(law)
+        assert "J theta_ref'' + B theta_ref'" not in str(failure.value)
+
+
+def responses(law=law_reference, **options):
+    heavy = models.rigid_joint(m=2 * M)
+    updated = sim.simulate_feedback(heavy, lambda t, x: law(t, x, m_model=2 * M, **options), TASK.t, [0.0, 0.0])[0][0]
+    stale = sim.simulate_feedback(heavy, lambda t, x: law(t, x, **options), TASK.t, [0.0, 0.0])[0][0]
+    return updated, stale
+
+
+def law_without_damping_feedforward(t, x, m_model=M):
+    return law_reference(t, x, m_model) - B * TASK.reference(t)[1]
+
+
+UPDATED, STALE = responses()
+NOMINAL = sim.simulate_feedback(models.rigid_joint(), law_reference, TASK.t, [0.0, 0.0])[0][0]
+
+
+def solve_ivp_pair(K_D=1.15, **tolerances):
+    from scipy.integrate import solve_ivp
+
+    def run(m_model):
+        rhs = lambda t, x: [x[1], (law_reference(t, x, m_model, K_D) - B * x[1] - 2 * M * G * L * math.sin(x[0])) / J]  # noqa: E731
+        return solve_ivp(rhs, (0.0, TASK.t_final), [0.0, 0.0], t_eval=TASK.t, **tolerances).y[0]
+    return run(2 * M), run(M)
+
+
+TASK4_RIGHT = [(UPDATED, STALE), (list(UPDATED), STALE.reshape(1, -1)), responses(K_D=1.2),
+               responses(law_linearizing), solve_ivp_pair(rtol=1e-6), solve_ivp_pair(1.2, rtol=1e-8, atol=1e-10)]
+
+
+@pytest.mark.parametrize("answer", TASK4_RIGHT)
+def test_task4_accepts_the_responses_of_every_route(answer, capsys):
+    lab09.task4(*answer)
+    assert capsys.readouterr().out.startswith("✅")
+
+
+TASK4_MISTAKES = [
+    ((STALE, UPDATED), "swapped"),
+    ((NOMINAL, STALE), "old mass: double m in the plant"),
+    ((UPDATED, UPDATED), "keep the feedforward at the old"),
+    ((UPDATED, NOMINAL), "theta_stale"),
+    (responses(law_without_damping_feedforward), "damping feedforward"),
+    (solve_ivp_pair(K_D=1.2), "tighten your integrator"),          # solve_ivp's default rtol = 1e-3
+]
+
+
+@pytest.mark.parametrize("answer, words", TASK4_MISTAKES + [((UPDATED[:100], STALE), "theta_updated")])
+def test_task4_names_the_usual_mistakes(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        lab09.task4(*answer)
+
+
+@pytest.mark.parametrize("answer, words", TASK4_MISTAKES)
+def test_task4_names_the_mistakes_after_the_trip(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        as_graded(lab09.task4, *answer)
+
+
+# -- every right answer earns its points once it has made the grader's trip as data ---------------
+
+def test_every_check_passes_on_answers_as_the_grader_hands_them_over(capsys):
+    as_graded(lab09.task1, swing(diagram()), U80)
+    for gains in ((3.6, 1.15), (3.6, 1.2)):
+        as_graded(lab09.task2, *gains)
+    for law in (law_reference, lambda t, x: law_reference(t, x, K_D=1.2), law_linearizing):
+        as_graded(lab09.task3, law)
+    for answer in TASK4_RIGHT:
+        as_graded(lab09.task4, *answer)
+    assert capsys.readouterr().out.count("✅") == 6 + len(TASK4_RIGHT)
+
+
+def test_task3_calls_the_law_at_fewer_inputs_than_the_grader_records():
+    inputs = set()
+
+    def counting(t, x):
+        inputs.add((float(t), *map(float, x)))
+        return law_reference(t, x)
+
+    lab09.task3(counting)
+    assert len(inputs) <= MAX_CALLS
+
+
+def test_task3_simulation_agrees_with_solve_ivp():
+    from scipy.integrate import solve_ivp
+
+    t = sim.time_grid(TASK.t_final, TASK.check_points)
+    rhs = lambda time, x: [x[1], (law_reference(time, x) - B * x[1] - M * G * L * math.sin(x[0])) / J]  # noqa: E731
+    exact = solve_ivp(rhs, (0.0, TASK.t_final), [0.0, 0.0], t_eval=t, rtol=1e-10, atol=1e-12, max_step=0.01).y[0]
+    assert np.max(np.abs(TASK.response(law_reference, t=t) - exact)) < math.radians(1e-3)
