@@ -99,7 +99,8 @@ print(f"omega0 = {omega0_a:.3g} rad/s, delta = {delta_a:.3g}; a push of 10 N mov
 # without bound), so it cannot give "contact force $= F^{ref}$". The equation $J\ddot x + B\dot x = F^{ref}$ is
 # the motion *before* the contact (where the impact velocity comes from); in contact the environment's term
 # stays, as above. A force feedback $u = F^{ref} + k_f (F^{ref} - F)$ with the *measured* force makes the
-# contact $(1 + k_f)$ times stiffer and keeps $F \to F^{ref}$.
+# force loop $(1 + k_f)$ times faster (its gain on the force error, not a stiffer position) and keeps
+# $F \to F^{ref}$.
 
 # %%
 F_ref, K_wall = 10.0, 2e4
@@ -410,9 +411,9 @@ axes[1].legend(fontsize=7, loc="upper right")
 plt.show()
 
 # %% [markdown]
-# With the exact model the error is zero: the arm starts on the trajectory ($\mathbf q_d(0) = 0$, but
-# $\dot{\mathbf q}_d(0) = (1, 0)$ — the first 0.5 s show the error dynamics decaying as
-# $\ddot e + 20\dot e + 100 e = 0$ prescribes) and stays on it. With the wrong mass the cancellation is
+# With the exact model the arm starts at the trajectory's position ($\mathbf q_d(0) = 0$) but not at its speed
+# ($\dot{\mathbf q}_d(0) = (1, 0)$ while the arm is at rest): the first 0.5 s show that initial error decaying as
+# $\ddot e + 20\dot e + 100 e = 0$ prescribes; after that the error is zero and stays zero. With the wrong mass the cancellation is
 # imperfect; what is left acts as a disturbance on the double integrators, and the PD holds it to a small
 # error.
 #
@@ -537,7 +538,8 @@ print(f"Routh bound (B_eff + K_D) K_P / J_eff = {bound:.4g}; analysis.routh agre
 # $p_\ell = J_\ell s^2 + B_\ell s + k$, $p_m = J_m s^2 + B_m s + k$; `models.flexible_joint` is this model. With
 # a PD $K_D(s + z)$ whose zero stays at $-z$, the root locus over $K_D$ differs with the sensor: **motor
 # feedback** ($\theta_m$) keeps every branch in the left half-plane; **load feedback** ($\theta_\ell$, behind the
-# spring) has two more poles than zeros to spare and sends the elastic pair into the right half-plane. Values of
+# spring) has relative degree 3 (four poles, one zero) against 1 for motor feedback (the spring's zeros
+# are there too), so its asymptotes leave at ±60° and the elastic pair goes into the right half-plane. Values of
 # ours (the slides give only the figures): $J_m = J_\ell = 1$, $B_m = B_\ell = 0.1$, $k = 100$, $z = 2$.
 
 # %%
@@ -687,7 +689,8 @@ print(f"open-loop damping at 80°: δ = {B / (2 * math.sqrt(J * m * g * L * math
 t_open = sim.time_grid(8.0, 801)
 fig, (ax_big, ax_small) = plt.subplots(1, 2, figsize=(10.0, 3.2))
 from_rest = sim.simulate_nonlinear(joint, t_open, [0.0, 0.0], u=u_80)[0]
-ax_big.plot(t_open, np.degrees(from_rest), label=f"step 0 → {u_80:.3g} N·m from rest at 0°")
+early = t_open <= 0.6                                      # it spins on: the first turn shows what happens
+ax_big.plot(t_open[early], np.degrees(from_rest[early]), label=f"step 0 → {u_80:.3g} N·m from rest at 0°")
 ax_big.axhline(80.0, color="0.5", ls=":", label="θ* = 80°"); ax_big.axhline(100.0, color="C3", ls=":", label="unstable 100°")
 plots.time_axes(ax_big, "θ", "deg", "a large step: over the top"); ax_big.legend(fontsize=8, loc="upper left")
 theta_star = np.radians(80.0)
