@@ -15,34 +15,21 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass
 
-import control
 import numpy as np
 
-from .. import analysis, design, loops, models, sim
-from . import Check, CheckFailed, as_number, as_signal, as_time_grid, require_signal
+from .. import analysis, design, loops, sim
+from . import Check, CheckFailed, as_number, as_signal, as_time_grid, lab05, require_signal
 
 __all__ = ["MotorTask", "TASK", "reference_loop", "overshoot_of", "task1", "task2", "task3"]
 
 
 @dataclass(frozen=True)
-class MotorTask:
-    """Values of hands-on session 6 (SI units: ohm, H, V s/rad, N m s/rad, kg m^2)."""
-
-    R: float = 1.0
-    L: float = 0.0002
-    psi: float = 0.04
-    B: float = 0.0001
-    J: float = 0.00005
+class MotorTask(lab05.MotorTask):
+    """Values of hands-on session 6: the motor of session 5 (SI units: ohm, H, V s/rad, N m s/rad, kg m^2)."""
 
     def parameters(self) -> dict:
         """The values by the names of :func:`course_lib.models.dc_motor`."""
         return asdict(self)
-
-    def motor(self) -> control.StateSpace:
-        """The motor without load: input ``u``, output ``omega``, states ``(i, omega)``."""
-        full = models.dc_motor(**self.parameters())
-        return control.ss(full.A, full.B[:, :1], full.C, full.D[:, :1], states=["i", "omega"],
-                          inputs=["u"], outputs=["omega"], name="dc_motor")
 
     def tuning(self) -> design.MagnitudeOptimumPI:
         """The magnitude-optimum PI controller of the motor's speed."""
