@@ -32,6 +32,15 @@ __all__ = ["time_grid", "step_input", "zoh_matrices", "simulate", "simulate_cons
            "simulate_feedback", "integrate_rk4", "simulate_switched"]
 
 
+def _state_space(A, B, C, D) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The four matrices as float arrays of fitting shapes (B and D may come flat)."""
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    C = np.atleast_2d(np.asarray(C, dtype=float))
+    B = np.asarray(B, dtype=float).reshape(A.shape[0], -1)
+    D = np.asarray(D, dtype=float).reshape(C.shape[0], B.shape[1])
+    return A, B, C, D
+
+
 def time_grid(t_final: float, n_points: int = 601) -> np.ndarray:
     """Uniform time grid from 0 to ``t_final`` seconds with ``n_points`` points."""
     t_final = positive("t_final (simulation end time)", t_final, "in s")
@@ -88,11 +97,8 @@ def simulate(A, B, C, D, t, u, x0=None, bound: float = 1e8) -> np.ndarray:
     numpy.ndarray
         Outputs, shape ``(p, len(t))``.
     """
-    A = np.atleast_2d(np.asarray(A, dtype=float))
-    C = np.atleast_2d(np.asarray(C, dtype=float))
+    A, B, C, D = _state_space(A, B, C, D)
     n = A.shape[0]
-    B = np.asarray(B, dtype=float).reshape(n, -1)
-    D = np.asarray(D, dtype=float).reshape(C.shape[0], B.shape[1])
     t = np.asarray(t, dtype=float)
     u = np.atleast_2d(np.asarray(u, dtype=float))
     if u.shape != (B.shape[1], t.size):
@@ -144,11 +150,8 @@ def simulate_constant(A, B, C, D, t, u=1.0, x0=None, bound: float = 1e8) -> np.n
     numpy.ndarray
         Outputs, shape ``(p, len(t))``.
     """
-    A = np.atleast_2d(np.asarray(A, dtype=float))
-    C = np.atleast_2d(np.asarray(C, dtype=float))
+    A, B, C, D = _state_space(A, B, C, D)
     n = A.shape[0]
-    B = np.asarray(B, dtype=float).reshape(n, -1)
-    D = np.asarray(D, dtype=float).reshape(C.shape[0], B.shape[1])
     t = np.asarray(t, dtype=float)
     u = np.broadcast_to(np.asarray(u, dtype=float).ravel(), (B.shape[1],))
     dt = t[1] - t[0] if t.size > 1 else 1.0

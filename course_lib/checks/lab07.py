@@ -17,32 +17,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import control
 import numpy as np
 
 from .. import analysis, design, models
-from . import Check, CheckFailed, as_number, as_signal, as_time_grid
+from . import Check, CheckFailed, as_number, as_signal, as_time_grid, lab05
 
 __all__ = ["StateFeedbackTask", "TASK", "task1", "task2", "task3"]
 
 
 @dataclass(frozen=True)
-class StateFeedbackTask:
-    """Values of hands-on session 7 (SI units: ohm, H, V s/rad, N m s/rad, kg m^2; poles in 1/s)."""
+class StateFeedbackTask(lab05.MotorTask):
+    """Values of hands-on session 7: the motor of session 5, the poles (1/s) and the horizon (s)."""
 
-    R: float = 1.0
-    L: float = 0.0002
-    psi: float = 0.04
-    B: float = 0.0001
-    J: float = 0.00005
     poles: tuple = (-1000.0, -100.0)
     t_final: float = 0.05          # s: five time constants of the slower pole
-
-    def motor(self) -> control.StateSpace:
-        """The motor without load: input ``u``, output ``omega``, states ``(i, omega)``."""
-        full = models.dc_motor(R=self.R, L=self.L, psi=self.psi, B=self.B, J=self.J)
-        return control.ss(full.A, full.B[:, :1], full.C, full.D[:, :1], states=["i", "omega"],
-                          inputs=["u"], outputs=["omega"], name="dc_motor")
 
     def gain(self) -> np.ndarray:
         """The state-feedback gain ``K`` (1 x 2) that places the task's poles."""

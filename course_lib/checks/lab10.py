@@ -19,20 +19,15 @@ import control
 import numpy as np
 
 from .. import analysis, design, loops, models, sim
-from . import Check, CheckFailed, as_function, as_number, compare_signals
+from . import Check, CheckFailed, as_function, as_number, compare_signals, lab05
 
 __all__ = ["ObserverTask", "TASK", "task1", "task2"]
 
 
 @dataclass(frozen=True)
-class ObserverTask:
-    """Values of hands-on session 10 (SI units: ohm, H, V s/rad, N m s/rad, kg m^2; V, N m, s)."""
+class ObserverTask(lab05.MotorTask):
+    """Values of hands-on session 10: the motor of session 5, with the voltage and load of task 2 (V, N m, s)."""
 
-    R: float = 1.0
-    L: float = 0.0002
-    psi: float = 0.04
-    B: float = 0.0001
-    J: float = 0.00005
     u: float = 1.0            # the voltage step of task 2, in V
     load: float = 2e-3        # the load torque of task 2, in N m
     t_final: float = 0.1      # s
