@@ -6,6 +6,8 @@
   the quadratic cost of a state-feedback gain
 - :mod:`.feedback_linearization` — the elastic joint with gravity made exactly linear by feedback, and
   its observer with output injection (case study)
+- :mod:`.singular_perturbation` — the two-time-scale form of the elastic joint and the composite
+  (slow/fast) pole placement of singular perturbation (case study)
 - :mod:`.observer` — the observer gain by duality, the discrete Kalman filter (its loop,
   its steady-state gain), constant-gain estimators on measured data and their exact
   error covariance
@@ -20,8 +22,11 @@ from .loop_shaping import MagnitudeOptimumPI, magnitude_optimum_pi
 from .observer import (KalmanRun, estimator_covariance, kalman_filter, observer_gain, run_estimator,
                        steady_kalman_gain)
 from .pid import pid
+from .singular_perturbation import (CompositeControl, TwoTimeScale, composite_control,
+                                    elastic_joint_two_time_scale)
 from .state_feedback import bass_gura_toeplitz, place_poles, prefilter, quadratic_cost
 
 __all__ = ["pid", "MagnitudeOptimumPI", "magnitude_optimum_pi", "place_poles", "prefilter", "quadratic_cost",
            "bass_gura_toeplitz", "observer_gain", "steady_kalman_gain", "kalman_filter", "KalmanRun", "run_estimator",
-           "estimator_covariance", "ElasticArm", "ArmRun", "arm_response", "closed_loop_dynamics"]
+           "estimator_covariance", "ElasticArm", "ArmRun", "arm_response", "closed_loop_dynamics",
+           "TwoTimeScale", "elastic_joint_two_time_scale", "CompositeControl", "composite_control"]

@@ -37,8 +37,10 @@
 # %%
 import functools
 import itertools
+import re
 
 import control
+import IPython.display
 import matplotlib.pyplot as plt
 import numpy as np
 import scipy.linalg
@@ -223,7 +225,7 @@ for name, fb, gain, report in cases:
     print(f"{name:>13} {fb:>5} Kp = {gain:<5}: Tr {tr:.3g} s, Ts(5 %) {ts:.3g} s, overshoot {os_:.2g} %"
           + (f"   (report {report[0]}, {report[1]})" if report[0] else "   (report: overshoot 8.3 %)"))
 print("poles, base Kp = 0.105:", analysis.format_poles(pd_results[("base", "link", 0.105)][3]),
-      "(report −10.73 ± 5.83j [5.89 in the issue], −8.02 ± 58.67j)")
+      "(report −10.73 ± 5.83j, −8.02 ± 58.67j: its 5.83 is a misprint)")
 
 # %% [markdown]
 # With $J_l = 0.0012$ at $K_p = 0.105$ we find about 10 % overshoot where the report reads 8.3 % from its
@@ -379,44 +381,140 @@ plt.show()
 # report's claim). With the error, the controller linearizes at $\hat x \ne x$ while the observer converges,
 # so for a few milliseconds the cancellation is inexact: "nearly identical", as the report's Figure 5.3
 # says, not exactly.
-#
-# ## 6 Singular perturbation
-#
-# With $z_1 = k(\theta_l - \theta_m)$ (the spring torque), $\epsilon = 1/\sqrt{k_1}$, $k_2 = k/k_1$ and
-# $z_2 = \epsilon \dot z_1$ (6.1) the model splits into slow $(x_1, x_2)$ and fast $(z_1, z_2)$ parts; for
-# $\epsilon \to 0$ the slow part is the rigid joint (6.11): $(J_m + J_l)\ddot\theta_l + (B_m + B_l)\dot\theta_l = u$.
-# The listing SINGPPPL gives $k_1 = 10$ and the gains $G = (-3.645, -0.290029, 18.4631, 0.485576)$ for
-# $u = G (x, z) - G_{11} r$. Their closed-loop poles:
-
-# %%
-k1 = 10.0
-eps, k2 = 1.0 / np.sqrt(k1), 0.8 / k1
-A_sp = np.array([[0, 1, 0, 0], [0, 0, -1 / 4e-4, 0], [0, 0, 0, 1 / eps],
-                 [0, k2 * 0.015 / 4e-4 / eps, -k2 * 2 / 4e-4 / eps, -0.015 / 4e-4]])
-B_sp = np.array([[0.0], [0.0], [0.0], [-k2 / 4e-4 / eps]])
-G_listed = np.array([[-3.645, -0.290029, 18.4631, 0.485576]])
-print("rigid (slow) model poles:", analysis.format_poles(np.roots([8e-4, 0.015, 0.0])))
-print("listed gains give the poles", analysis.format_poles(np.linalg.eigvals(A_sp + B_sp @ G_listed)))
-A22, B2, A12 = eps * A_sp[2:, 2:], eps * B_sp[2:], A_sp[:2, 2:]
-Gf = -design.place_poles(A22, B2, [-45.0, -45.0])
-print("fast gains for poles −45 in the fast time scale τ = t/ε:", (np.round(Gf[0], 4) + 0.0).tolist())
 
 # %% [markdown]
-# The listed gains do **not** give the report's poles $-7.37 \pm j36.92$, $-16.55$, $-77.67$: they place
-# them at $-145.8 \pm j59.0$ and $-26.5 \pm j5.96$. The fast gains $G_{21}, G_{22}$ are what placing the fast
-# subsystem's poles at −45 in the fast time scale gives (18.47, 0.4856 against 18.4631, 0.485576); the slow
-# gains $G_{11}, G_{12}$ we could not reproduce from the second-order procedure (6.28)–(6.36) as printed
-# (its equations are partly unreadable). What the listed gains do, against the LQR design:
+# ## 6 Singular perturbation
+#
+# With $k = k_1 k_2$, $\epsilon = 1/\sqrt{k_1}$, the spring torque $z_1 = k(\theta_l - \theta_m)$ and
+# $z_2 = \epsilon \dot z_1$ (6.1), the joint takes the singularly perturbed form (6.5)
+#
+# $$\dot x = A_{11} x + A_{12} z + B_1 u, \qquad \epsilon \dot z = A_{21} x + A_{22} z + B_2 u,
+# \qquad x = (\theta_l, \dot\theta_l),$$
+#
+# slow in $x$ and fast in $z$: a stiff spring ($\epsilon$ small) makes $z$ settle quickly. For
+# $\epsilon \to 0$ the slow part is the rigid joint (6.11), $(J_m + J_l)\ddot\theta_l + (B_m + B_l)\dot\theta_l = u$:
+# motor and link as one inertia with their frictions added. `design.elastic_joint_two_time_scale` builds the
+# form (the listing SINGPPPL uses $k_1 = 10$, so $\epsilon = 0.316$); it is the same system as section 2's
+# model in other coordinates:
 
 # %%
-V_sp = -G_listed[0, 0]
-out_sp = sim.simulate(A_sp + B_sp @ G_listed, B_sp * V_sp, np.vstack([np.eye(4)[:1], G_listed]),
-                      [[0.0], [V_sp]], t_ss, np.ones(t_ss.size))
-tr_sp, ts_sp, os_sp = metrics(t_ss, out_sp[0])
-print(f"listed gains: Tr {tr_sp:.3g} s, Ts {ts_sp:.3g} s, overshoot {os_sp:.2g} %, u(0) = {out_sp[1][0]:.3g} N m "
-      "(report 0.120 s, 0.180 s, 3.0 N m)")
-print(f"LQR (base):   Tr {lqr_results['base'][2]:.3g} s, Ts {lqr_results['base'][3]:.3g} s, "
-      f"u(0) = {lqr_results['base'][4]:.3g} N m")
+two_scale = design.elastic_joint_two_time_scale(**BASE, k1=10.0)
+A_sp, B_sp = two_scale.full
+T_sp = two_scale.to_original
+print(f"eps = {two_scale.eps:.4f};  |T A T⁻¹ − A_sp| = {np.abs(T_sp @ A @ np.linalg.inv(T_sp) - A_sp).max():.1e}")
+print("slow subsystem at eps = 0: poles", analysis.format_poles(np.linalg.eigvals(two_scale.reduced[0])),
+      "— the rigid joint (Jm + Jl) s² + (Bm + Bl) s:", analysis.format_poles(np.roots([8e-4, 0.015, 0.0])))
+
+# %% [markdown]
+# **The composite control** $u = G_1 x + G_2 z$ (6.14), with $G_1 = G_s + G_f L$ and $G_2 = G_f$ (6.26),
+# places the slow poles with $G_s$ and the fast ones with $G_f$, once the closed loop is made block
+# triangular by $\eta = z + Lx$. The catch (6.23): $L$ depends on $G_s$, and $G_s$ is placed on matrices
+# that depend on $L$. The report follows Kokotović's second-order procedure (6.28)–(6.36): $G_s'$ on the
+# $\epsilon = 0$ slow model, $L'$ from it, then $G_s''$, $G_f''$ on models corrected to first order in
+# $\epsilon$, and $L''$. Its first design asks for slow poles at −30, −30 and fast poles at −45, −45 in the
+# fast time scale $\tau = t/\epsilon$ (−142.3 in real time), its second for fast poles at −80:
+
+# %%
+G_listed = np.array([[-3.645, -0.290029, 18.4631, 0.485576]])      # SINGPPPL: G11, G12, G21, G22
+sp_designs = {fast: design.composite_control(two_scale, [-30.0, -30.0], [fast, fast], order=2)
+              for fast in (-45.0, -80.0)}
+for fast, composite in sp_designs.items():
+    print(f"fast poles {fast:g}: G = {(np.round(composite.gain[0], 6) + 0.0).tolist()}")
+    print(f"{'':17}poles asked for {analysis.format_poles(composite.intended_poles)}")
+    print(f"{'':17}poles it gives  {analysis.format_poles(composite.poles)}")
+print("listing's gains:  ", G_listed[0].tolist())
+
+# %% [markdown]
+# The procedure gives the listing's gains to every printed digit (18.46315 is printed 18.4631). The poles
+# they give are $-26.5 \pm j5.96$ and $-145.8 \pm j59.0$: near the double poles asked for — a double pole
+# splits like the square root of a perturbation, so a small error in the gains moves it visibly. The report
+# states $-7.37 \pm j36.92$, $-16.55$, $-77.67$ instead (and $-17.30 \pm j46.36$, $-18.72$, $-125.66$ for the
+# second design). Those are the eigenvalues of $\begin{bmatrix}A_{11} & A_{12}\\ A_{21} & A_{22}\end{bmatrix}
+# + \begin{bmatrix}B_1\\ B_2\end{bmatrix} G$: the closed loop with the fast equations **not divided by
+# $\epsilon$**, which is not the system the report simulates (its listing divides by eps):
+
+# %%
+A_unscaled = np.block([[two_scale.A11, two_scale.A12], [two_scale.A21, two_scale.A22]])
+B_unscaled = np.vstack([two_scale.B1, two_scale.B2])
+for fast, composite in sp_designs.items():
+    print(f"fast poles {fast:g}, ε dropped: "
+          f"{analysis.format_poles(np.linalg.eigvals(A_unscaled + B_unscaled @ composite.gain))}")
+
+# %% [markdown]
+# The **exact** design iterates $L$ and $G_s$ to their fixed point (`order="exact"`): the gains change by at
+# most 7 % and every pole lands where it was asked for. The first-order design ($L$ at $\epsilon = 0$)
+# is further off, which is why the report corrects to second order:
+
+# %%
+for order in (1, 2, "exact"):
+    composite = design.composite_control(two_scale, [-30.0, -30.0], [-45.0, -45.0], order=order)
+    print(f"order {order!s:>5}: G = {(np.round(composite.gain[0], 4) + 0.0).tolist()}, "
+          f"poles {analysis.format_poles(composite.poles)}")
+
+# %% [markdown]
+# **The step responses** (Figures 6.1–6.4). The listing clips the torque at ±9 N m, and so does the
+# simulation here: a closed loop that switches between the linear law and the two limits
+# (`sim.simulate_switched`). The reference enters as $u = G(x, z) - G_{11} r$, so the torque at the step is
+# $-G_{11}$:
+
+# %%
+U_LIMIT = 9.0                                                      # N m, ulow/uhigh of the listing
+
+
+def composite_step(gain, t=t_ss, limit=U_LIMIT):
+    """Link angle, motor angle and torque for r = 1 under u = sat(G (x, z) - G11 r)."""
+    V = -gain[0, 0]
+    modes = [(A_sp + B_sp @ gain, B_sp[:, 0] * V), (A_sp, B_sp[:, 0] * limit), (A_sp, -B_sp[:, 0] * limit)]
+
+    def mode_of(state):
+        v = gain[0] @ state + V
+        return 0 if abs(v) <= limit else (1 if v > 0 else 2)
+
+    states, _ = sim.simulate_switched(modes, mode_of, t, np.zeros(4))
+    torque = np.clip(gain[0] @ states + V, -limit, limit)
+    return states[0], states[0] - states[2] / BASE["k"], torque
+
+
+sp_runs = {fast: composite_step(composite.gain) for fast, composite in sp_designs.items()}
+sp_metrics = {fast: metrics(t_ss, link) for fast, (link, _, _) in sp_runs.items()}
+report_sp = {-45.0: "0.120 s, 0.180 s, 3.0 N m", -80.0: "0.113 s, 0.166 s, 9.0 N m"}
+for fast, (link, motor, torque) in sp_runs.items():
+    tr, ts, os_ = sp_metrics[fast]
+    print(f"fast poles {fast:g}: Tr {tr:.3g} s, Ts {ts:.3g} s, overshoot {os_:.2g} %, u(0) = {torque[0]:.3g} N m, "
+          f"max |θ_l − θ_m| = {np.max(np.abs(link - motor)):.2g} rad   (report {report_sp[fast]})")
+lqr_link, lqr_motor, lqr_torque = state_step(BASE, K_base)
+print(f"LQR (base):    Tr {lqr_results['base'][2]:.3g} s, Ts {lqr_results['base'][3]:.3g} s, "
+      f"|u| ≤ {lqr_results['base'][4]:.3g} N m")
+
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.3), layout="constrained")
+for (fast, (link, motor, torque)), color in zip(sp_runs.items(), ["C0", "C1"]):
+    axes[0].plot(t_ss, link, color=color, label=f"composite, fast poles −{-fast:g}: link")
+    axes[0].plot(t_ss, motor, "--", color=color, lw=1, label="… motor")
+    axes[1].plot(t_ss, torque, color=color, label=f"composite, fast poles −{-fast:g}")
+axes[0].plot(t_ss, lqr_link, color="C2", label="LQR (base): link")
+axes[1].plot(t_ss, lqr_torque, color="C2", label="LQR (base)")
+axes[1].axhline(U_LIMIT, color="0.5", lw=0.8, ls=":")
+plots.time_axes(axes[0], "angle", "rad", "step response, r = 1 rad")
+plots.time_axes(axes[1], "motor torque u", "N m", "input torque, first 0.1 s (clipped at ±9 N m)")
+axes[1].set_xlim(0.0, 0.1)
+axes[0].legend(fontsize=8)
+axes[1].legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
+# The rise and settling times reproduce the report's (0.121 and 0.181 s against 0.120 and 0.180 s; 0.114
+# and 0.169 s against 0.113 and 0.166 s). The response does not overshoot and, once the fast states have
+# died out, behaves like the second-order slow design; the motor leads the link at the start. Two torque
+# statements need a correction:
+#
+# - the first design's torque at the step is $-G_{11} = 3.645$ N m, not 3.0: the report's own comparison
+#   ("about two and a half times" the LQR's 1.41 N m) fits 3.6, not 3.0;
+# - the second design asks for $-G_{11} = 11.52$ N m, and the listing clips it to its limit of 9 N m for
+#   the first 0.6 ms: the report's "initial value of 9.0 N m" is the clipping limit.
+#
+# Against LQR the composite design is half as fast for two and a half times the torque; the report says
+# so, and puts it down to LQR's optimization: pole placement on the rigid model is easy to reason about
+# (a second-order slow response), but its poles are chosen by hand, not weighed against the torque they cost.
 
 # %% [markdown]
 # ## 7 The report against us
@@ -430,9 +528,10 @@ for (name, fb, gain), report in zip(pd_results, [(0.219, 0.312), (0.232, 0.316),
                                                  (0.527, 0.75), (0.121, 0.182), (0.11, 0.164)]):
     tr, ts, os_, _ = pd_results[(name, fb, gain)]
     ours = f"{tr:.3g}, {ts:.3g} s" if report[1] else f"{os_:.2g} % overshoot"
-    rows.append((f"PD {fb}, {name}, Kp = {gain}: Tr, Ts", f"{report[0]}, {report[1]} s" if report[1] else report[0],
+    rows.append((f"PD {fb}, {name}, Kp = {gain}: " + ("Tr, Ts" if report[1] else "overshoot"),
+                 f"{report[0]}, {report[1]} s" if report[1] else report[0],
                  ours, "reads the 5 % band" if report[1] else "read from a plot"))
-rows.append(("critical gain, link feedback", "(3.5): 3.0", f"{case_study.critical_gain():.3g}",
+rows.append(("critical gain, link feedback", "(3.5) gives 3.0", f"{case_study.critical_gain():.3g}",
              "the third Hurwitz condition binds, not (1.6)"))
 rows.append(("poles at −80: Tr, Ts, u(0)", "0.061 s, unreadable, 7.5 N m",
              f"{tr80:.3g} s, {ts80:.3g} s, {u80[0]:.3g} N m", "u(0) = K1 + K3 exactly"))
@@ -450,13 +549,32 @@ rows.append(("LQR base: torque, deflection", "< 1.4 N m, 0.3 rad",
              f"{lqr_results['base'][4]:.3g} N m, {lqr_results['base'][5]:.2g} rad", "1.41: read from a plot"))
 rows.append(("observer −200: Tr, Ts (estimated)", "0.048, 0.088 s", f"{tr_o:.3g}, {ts_o:.3g} s",
              "depends on the sign of the error"))
-rows.append(("singular perturbation: poles", "−7.37 ± j36.92, −16.55, −77.67",
-             analysis.format_poles(np.linalg.eigvals(A_sp + B_sp @ G_listed)), "listed gains ≠ stated poles"))
-rows.append(("singular perturbation: Tr, Ts, u(0)", "0.120, 0.180 s, 3.0 N m",
-             f"{tr_sp:.3g}, {ts_sp:.3g} s, {out_sp[1][0]:.3g} N m", "with the listed gains"))
+unscaled_poles = {fast: np.linalg.eigvals(A_unscaled + B_unscaled @ composite.gain)
+                  for fast, composite in sp_designs.items()}
+rows.append(("composite (fast −45): G", "−3.645 −0.290029 18.4631 0.485576",
+             " ".join(f"{v:.6g}" for v in sp_designs[-45.0].gain[0]), "reproduces (second-order procedure)"))
+for fast, stated in [(-45.0, "−7.37 ± j36.92, −16.55, −77.67"), (-80.0, "−17.30 ± j46.36, −18.72, −125.66")]:
+    rows.append((f"composite (fast {fast:g}): poles".replace("-", "−"), stated, analysis.format_poles(sp_designs[fast].poles),
+                 f"the report's are those with ε dropped: {analysis.format_poles(unscaled_poles[fast])}"))
+for fast, stated, why in [(-45.0, "0.120, 0.180 s, 3.0 N m", "u(0) = −G11 = 3.645; 3.0 misread"),
+                          (-80.0, "0.113, 0.166 s, 9.0 N m", "11.52 N m asked, clipped at the 9 N m limit")]:
+    tr, ts, _ = sp_metrics[fast]
+    rows.append((f"composite (fast {fast:g}): Tr, Ts, u(0)".replace("-", "−"), stated,
+                 f"{tr:.3g}, {ts:.3g} s, {sp_runs[fast][2][0]:.3g} N m", why))
 rows.append(("reflected link mass", "0.02 kg", "Ml²/100² = 5e-05 kg m²", "0.02 kg reflects the torque (1/N)"))
-for quantity, theirs, ours, why in rows:
-    print(f"{quantity:<38} | report {theirs:<38} | ours {ours:<38} | {why}")
+
+
+def markdown_table(header, rows):
+    """The rows as a Markdown table, rendered by the notebook (numbers with a true minus sign)."""
+    def cell(value):
+        return re.sub(r"(?<![\w.])-(?=\d)", "−", str(value))
+
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(cell(value) for value in row) + " |" for row in rows]
+    return IPython.display.Markdown("\n".join(lines))
+
+
+IPython.display.display(markdown_table(("quantity", "report", "ours", "why they differ, or where they agree"), rows))
 
 # %% [markdown]
 # ## 8 Explore: PD control of the elastic joint
