@@ -155,28 +155,54 @@ def jumps(explorer) -> list[float]:
     return times
 
 
+def _locus_path(tool, x: float, y: float, count: int, spacing: float = 2.0) -> list[tuple[float, float]]:
+    """``count`` pixels ``spacing`` apart along the locus branch through ``(x, y)``, toward higher gains.
+
+    A student picking a gain follows the branch; moves off it mostly land on the same gain or jump to
+    the ends of the slider, which is neither a drag nor the jump measured elsewhere.
+    """
+    from course_lib.widgets.pointer import data_to_pixel
+
+    branches = tool.locus.branches
+    pixels = np.array([[data_to_pixel(tool.ax, s.real, s.imag) if np.isfinite(s) else (np.nan, np.nan)
+                        for s in column] for column in branches.T])            # branch, gain, (x, y)
+    distance = np.hypot(pixels[..., 0] - x, pixels[..., 1] - y)
+    branch, start = np.unravel_index(int(np.nanargmin(distance)), distance.shape)
+    polyline = pixels[branch, start:]
+    polyline = polyline[np.all(np.isfinite(polyline), axis=1)]
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(polyline, axis=0).T))])
+    at = np.minimum(spacing * np.arange(1, count + 1), arc[-1])
+    return list(zip(np.interp(at, arc, polyline[:, 0]), np.interp(at, arc, polyline[:, 1])))
+
+
 def pointer_drag(explorer, naive, steps: int, slow_steps: int) -> dict | None:
-    """Seconds per pointer move of a drag on the first target (there and back), and of the naive pattern."""
+    """Seconds per pointer move of a drag on the first target (there and back), and of the naive pattern.
+
+    A marker is moved 2 pixels at a time; on a root locus the pointer follows the branch, 2 pixels a move.
+    """
     if explorer.pointer is None or not pointer_targets(explorer):
         return None
     start = explorer.values
     x, y = pointer_targets(explorer)[0]
+    tool = explorer.pointer.tools[0]
+    if isinstance(tool, widgets.PickGain):
+        out = _locus_path(tool, x, y, steps // 2)
+    else:
+        out = [(x - 2.0 * (k + 1), y - 1.0 * (k + 1)) for k in range(steps // 2)]
+    path = out + out[::-1][1:] + [(x, y)]
     explorer.pointer.handle({"type": "mousedown", "dataX": x, "dataY": y, "buttons": 1})
     times, seen = [], []
-    for k in range(steps):
-        offset = 2.0 * (k + 1 if k < steps // 2 else steps - k)     # out and back, 2 pixels a move
+    for px, py in path:
         before = explorer.values
         t0 = time.perf_counter()
-        explorer.pointer.handle({"type": "mousemove", "dataX": x - offset, "dataY": y - 0.5 * offset,
-                                 "buttons": 1})
+        explorer.pointer.handle({"type": "mousemove", "dataX": px, "dataY": py, "buttons": 1})
         elapsed = time.perf_counter() - t0
         if explorer.values != before:          # a move within one slider position draws nothing: not counted
             times.append(elapsed)
             seen.append(explorer.values)
-    if not times:
-        explorer.pointer.handle({"type": "mouseup"})
-        return None
     explorer.pointer.handle({"type": "mouseup"})
+    if not times:
+        return None
     slow = []
     for values in seen[:: max(1, len(seen) // slow_steps)][:slow_steps]:
         t0 = time.perf_counter()

@@ -756,15 +756,18 @@ class RootLocusPanel(Panel):
         Title of the axes.
     max_branches : int, optional
         Most branches drawn (the order of the loop).
+    gain : str, optional
+        The gain's name in the legend ("poles at k").
     """
 
     needs_geometry = True
 
     def __init__(self, *, key: str = "locus", title: str | None = "root locus of 1 + k L(s) = 0",
-                 max_branches: int = 12):
+                 max_branches: int = 12, gain: str = "k"):
         super().__init__(key)
         self.title = title
         self.max_branches = int(max_branches)
+        self.gain = gain
 
     def _build(self) -> None:
         ax = self.axes[0]
@@ -773,7 +776,7 @@ class RootLocusPanel(Panel):
             self.lines[f"branch{j}"], = ax.plot([], [], color="C0", linewidth=1.4)
         self.lines["open_poles"], = ax.plot([], [], "x", color="0.25", markersize=8, markeredgewidth=1.8)
         self.lines["open_zeros"], = ax.plot([], [], "o", color="0.25", markersize=7, markerfacecolor="none")
-        self.lines["poles"], = ax.plot([], [], "s", color="C3", markersize=7, label="poles at k")
+        self.lines["poles"], = ax.plot([], [], "s", color="C3", markersize=7, label=f"poles at {self.gain}")
         ax.legend(loc="lower left", fontsize=8)
         steady_axes(ax)
 

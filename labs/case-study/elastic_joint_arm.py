@@ -581,6 +581,9 @@ IPython.display.display(markdown_table(("quantity", "report", "ours", "why they 
 #
 # Feedback of the motor or the link angle, the gain, the derivative time and the physical parameters.
 # The root locus is drawn for the current $T_d$, $k$, $J_l$, $B_l$; **press on a branch** to pick $K_p$.
+# It is drawn up to $K_p = 20$ (the slider ends at 3). Beyond, the left pair keeps moving left and meets
+# the real axis only at $K_p \approx 2770$ (near −266, base case); from there one pole goes to the zero at
+# $-1/T_d$ (−200) and the other to $-\infty$.
 # The readout gives the critical gain (link feedback) by the third Hurwitz condition of section 3.1 (a
 # quadratic in $K_p$, solved in closed form).
 
@@ -639,7 +642,7 @@ pd_explorer = widgets.Explorer(
      "Bl": widgets.Param(0.0, 0.05, 0.0, label="link damping B_l", unit="N m s/rad")},
     [[widgets.TimePanel([widgets.Curve("r", "reference", "--", color="0.45"), widgets.Curve("y", "link θ_l")],
                         "link angle", "rad", legend="inside")],
-     [pd_locus_panel := widgets.RootLocusPanel(title="root locus in Kp")]],
+     [pd_locus_panel := widgets.RootLocusPanel(title="root locus in Kp", gain="Kp")]],
     title="PD control of the elastic joint", figsize=(8.6, 3.8), readout_columns=3,
     pointer=[widgets.PickGain(pd_locus_panel, "Kp")])
 pd_explorer
@@ -743,7 +746,8 @@ arm_explorer = widgets.Explorer(
     [[widgets.TimePanel([widgets.Curve("lin", "linear loop", "--", color="0.4"),
                          widgets.Curve("nl", "nonlinear arm")], "link angle", "rad",
                         effort=[widgets.Curve("u_lin", "linear", "--", color="0.4"),
-                                widgets.Curve("u", "nonlinear")], effort_unit="N m", legend="inside")],
+                                widgets.Curve("u", "nonlinear", color="C0")], effort_unit="N m",
+                        legend="inside")],
      [widgets.CurvesPanel([widgets.Curve("difference", "nonlinear − linear"),
                            widgets.Curve("scale", None, ",", color="none")],      # holds the axis on a 1-2-5 step
                           "difference", "mrad", include=(0.0,))]],
