@@ -6,6 +6,7 @@ import scipy.linalg
 
 from course_lib import design, models
 from course_lib.checks import CheckFailed, case_study
+from course_lib.grading import as_graded
 
 pytestmark = pytest.mark.unit
 TASK = case_study.TASK
@@ -83,3 +84,38 @@ def test_task3_accepts_observer_poles_within_the_bound(answer, capsys):
 def test_task3_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
         case_study.task3(answer)
+
+
+def composite(slow, fast, order="exact"):
+    return design.composite_control(design.elastic_joint_two_time_scale(**TASK.base, k1=TASK.k1), slow, fast,
+                                    order)
+
+
+@pytest.mark.parametrize("answer", [
+    lambda: composite([-40, -40], [-30, -30]).gain,
+    lambda: composite([-40, -40], [-30, -30]).gain[0].tolist(),
+    lambda: composite([-45, -45], [-30, -30]).gain,
+    lambda: composite([-42, -44], [-28, -32]).gain,
+    # another route: place the four poles of the exact design directly on the whole system
+    lambda: -design.place_poles(*design.elastic_joint_two_time_scale(**TASK.base, k1=TASK.k1).full,
+                                composite([-40, -40], [-30, -30]).poles),
+])
+def test_task4_accepts_composite_designs_that_meet_the_specification(answer, capsys):
+    as_graded(case_study.task4, answer())
+    assert capsys.readouterr().out.startswith("✅")
+
+
+@pytest.mark.parametrize("answer, words", [
+    (lambda: [[-3.645, -0.290029, 18.4631, 0.485576]], "too slow"),            # the report's design
+    (lambda: composite([-40, -40], [-30, -30], order=2).gain, "too slow"),     # its poles land to the right
+    (lambda: composite([-40, -40], [-45, -45]).gain, "torque reaches"),
+    (lambda: composite([-28 + 28j, -28 - 28j], [-30, -30]).gain, "overshoots"),
+    (lambda: -composite([-40, -40], [-30, -30]).gain, "other sign"),
+    (lambda: composite([-40, -40], [-30, -30]).original_gain, "original states"),
+    (lambda: composite([-40, -40], [-30, -30]).gain[:, :3], "four gains"),
+    (lambda: [np.nan, 0.0, 0.0, 0.0], "finite"),
+    (lambda: [0.0, 0.0, 0.0, 0.0], "unstable"),
+])
+def test_task4_names_the_usual_mistakes(answer, words):
+    with pytest.raises(CheckFailed, match=words):
+        as_graded(case_study.task4, answer())

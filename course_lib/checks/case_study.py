@@ -5,6 +5,9 @@ Task 2: an LQR (or any state-feedback) gain for a new arm (k = 2 N m/rad, J_l = 
 whose step response rises (10-90 %) within 0.05 s with the torque within 2 N m.
 Task 3: observer poles that keep the link response under a 0.05 rad measurement error within
 0.015 rad of the response with the true states (the report's LQR design, base parameters).
+Task 4: a composite (singular-perturbation) gain on ``(x, z)`` for the base arm in the report's
+two-time-scale form (k1 = 10) whose step settles (5 %) within 0.15 s with at most 1 % overshoot
+and the torque within 4 N m.
 
 References are computed from :func:`course_lib.models.elastic_joint` with the task's values.
 """
@@ -20,7 +23,8 @@ import scipy.linalg
 from .. import analysis, design, models, sim
 from . import Check, CheckFailed, as_number
 
-__all__ = ["TASK", "CaseStudyTask", "critical_gain", "task1", "task2", "task3", "observer_deviation"]
+__all__ = ["TASK", "CaseStudyTask", "critical_gain", "task1", "task2", "task3", "task4", "observer_deviation",
+           "composite_step"]
 
 
 @dataclass(frozen=True)
@@ -36,6 +40,10 @@ class CaseStudyTask:
     deviation: float = 0.015
     Q: tuple = (100.0, 0.1, 100.0, 0.1)
     R: float = 100.0
+    k1: float = 10.0
+    composite_settling: float = 0.15
+    composite_overshoot: float = 1.0
+    composite_torque: float = 4.0
 
 
 TASK = CaseStudyTask()
@@ -202,3 +210,71 @@ def task3(observer_poles) -> None:
             raise CheckFailed(f"the link angle deviates by {deviation:.3g} rad from the response with the true "
                               f"states; move the observer poles {direction}.")
         check.passed(f"largest deviation {deviation:.3g} rad ≤ {TASK.deviation:g} rad")
+
+
+def _two_time_scale():
+    return design.elastic_joint_two_time_scale(**TASK.base, k1=TASK.k1)
+
+
+def composite_step(G, t) -> tuple[np.ndarray, np.ndarray]:
+    """Link angle and torque of the step r = 1 under ``u = G (x, z) - G11 r`` (base arm, report's form)."""
+    A, B = _two_time_scale().full
+    G = np.asarray(G, dtype=float).reshape(1, 4)
+    V = -G[0, 0]
+    out = sim.simulate_constant(A + B @ G, B * V, np.vstack([np.eye(4)[:1], G]), [[0.0], [V]], t)
+    return out[0], out[1]
+
+
+def _stable_as(G) -> str | None:
+    """Which other reading of ``G`` makes the loop stable: the other sign, or a gain on the original states."""
+    A, B = _two_time_scale().full
+    joint = models.elastic_joint(**TASK.base)
+    if analysis.is_stable(np.linalg.eigvals(A - B @ G)):
+        return "sign"
+    if analysis.is_stable(np.linalg.eigvals(joint.A - joint.B @ G)) or analysis.is_stable(
+            np.linalg.eigvals(joint.A + joint.B @ G)):
+        return "original"
+    return None
+
+
+def task4(G_composite) -> None:
+    """Task 4: a composite gain on (x, z) that settles fast enough within a torque limit."""
+    with Check("Task 4 (composite design: settling and torque)") as check:
+        G = np.real_if_close(np.asarray(G_composite, dtype=complex)).astype(float).reshape(-1)
+        check.require(G.size == 4, f"G should have four gains, on x1 = θ_l, x2 = θ_l', z1 and z2; got {G.size}.")
+        check.require(np.all(np.isfinite(G)), "the gains must be finite numbers.")
+        G = G.reshape(1, 4)
+        A, B = _two_time_scale().full
+        poles = np.linalg.eigvals(A + B @ G)
+        # A double pole comes out split by rounding (1e-8 of its size): print it as the double pole it is.
+        poles = np.where(np.abs(poles.imag) < 1e-6 * np.abs(poles), poles.real, poles)
+        if not analysis.is_stable(poles):
+            reading = _stable_as(G)
+            if reading == "sign":
+                raise CheckFailed("with u = +G (x, z) this gain makes the loop unstable, with the other sign "
+                                  "stable: the composite law is u = G (x, z), and design.place_poles returns K "
+                                  "for A - B K, so G = -K.")
+            if reading == "original":
+                raise CheckFailed("this gain stabilizes the joint on its original states (θ_l, θ_l', θ_m, θ_m'), "
+                                  "not on (x, z) = T q: the task's G acts on (x, z) with u = +G (x, z).")
+            raise CheckFailed(f"the closed loop A + B G is unstable (poles {analysis.format_poles(poles)}): "
+                              "the fast equations are divided by ε in real time — is that the matrix you "
+                              "placed the poles of?")
+        t = sim.time_grid(0.5, 5001)
+        y, u = composite_step(G, t)
+        metrics = analysis.step_metrics(t, y, 1.0, settling_band=0.05)
+        peak = float(np.max(np.abs(u)))
+        check.require(peak <= TASK.composite_torque * 1.001,
+                      f"the torque reaches {peak:.3g} N m (at the step it is -G11 = {-G[0, 0]:.3g} N m): "
+                      "fast poles further left, and slow ones too, cost torque.")
+        check.require(metrics.overshoot <= TASK.composite_overshoot,
+                      f"the link overshoots by {metrics.overshoot:.2g} %: the slow design asks for real poles "
+                      "— where does A + B G put them?")
+        settling = metrics.settling_time
+        check.require(np.isfinite(settling) and settling <= TASK.composite_settling,
+                      (f"the link settles (5 %) in {settling:.3g} s, too slow: " if np.isfinite(settling) else
+                       "the link does not settle (5 %) within 0.5 s: ")
+                      + "the slow poles set the speed, and an approximate design puts them to the right of "
+                        "those asked for (compare eig(A + B G) with them).")
+        check.passed(f"settles in {settling:.3g} s, overshoot {metrics.overshoot:.2g} %, torque at most "
+                     f"{peak:.3g} N m, poles {analysis.format_poles(poles)}")

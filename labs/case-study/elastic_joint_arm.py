@@ -795,6 +795,20 @@ observer_poles = [-120.0] * 4
 case_study.task3(observer_poles)
 
 # %% [markdown]
+# **Task 4.** A composite design for the base arm in the report's two-time-scale form ($k_1 = 10$, section 6):
+# a gain `G_composite` (1 × 4 on $(x, z)$, $u = G(x, z) - G_{11} r$) whose step settles (5 %) within 0.15 s,
+# overshoots by at most 1 % and needs at most 4 N m of torque. The report's design settles in 0.18 s; which
+# poles, slow and fast, buy the speed, and what does each cost in torque?
+
+# %% exercise="cs.task4" tags=["exercise"]
+# BEGIN SOLUTION
+G_composite = design.composite_control(two_scale, [-40.0, -40.0], [-30.0, -30.0], order="exact").gain
+# END SOLUTION
+
+# %% grade={"id": "cs.task4", "points": 2} tags=["check"]
+case_study.task4(G_composite)
+
+# %% [markdown]
 # ## Key takeaways
 #
 # - The joint's compliance caps a PD loop: with link feedback it turns unstable at $K_p = 0.75$ (base case),
