@@ -819,5 +819,10 @@ case_study.task4(G_composite)
 #   linear response exactly; the nonlinear observer's error is exactly linear because the nonlinearity
 #   depends on the measured angle only.
 # - A faster observer is not always better: under an initial position error it peaks.
-# - Check a report's numbers against its equations: here the appendix's stability bound and the singular
-#   perturbation gains do not hold as printed.
+# - Singular perturbation splits the joint into the rigid arm (slow) and the spring (fast) and places their
+#   poles separately; the report's second-order procedure gives its listed gains exactly, but those poles
+#   only approximately — iterate to the exact design where it matters. Against LQR it is half as fast
+#   for more torque.
+# - Check a report's numbers against its equations: here the appendix's stability bound does not hold,
+#   and the singular-perturbation poles the report states belong to the closed loop without the 1/ε of
+#   its fast equations.
