@@ -501,8 +501,8 @@ def msd_frame(m, d, k):
     B = np.array([[0.0], [1.0 / m]])
     poles = np.linalg.eigvals(A)
     stability = analysis.stability(poles)
-    step = sim.simulate(A, B, [[1.0, 0.0]], [[0.0]], t_msd, np.ones(t_msd.size))[0]
-    free = sim.simulate(A, B, np.eye(2), np.zeros((2, 1)), t_msd, np.zeros(t_msd.size), x0=[1.0, 0.0])
+    step = sim.simulate_constant(A, B, [[1.0, 0.0]], [[0.0]], t_msd)[0]
+    free = sim.simulate_constant(A, B, np.eye(2), np.zeros((2, 1)), t_msd, u=0.0, x0=[1.0, 0.0])
     return widgets.Frame(
         {"response": widgets.TimeData(t_msd, {"y": step, "final": np.full(t_msd.size, 1.0 / k)},
                                       include=(0.0, 1.0 / k)),

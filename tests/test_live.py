@@ -114,3 +114,69 @@ def test_live_frames_are_jpeg_that_the_eye_cannot_tell_from_the_png():
     assert difference.mean() < 1.0 and np.percentile(difference, 99.9) < 40
     with pytest.raises(ValueError, match="format"):
         live.LiveFigure(figure, [line], format="gif")
+
+
+def test_titles_and_axis_labels_are_pasted_back_not_drawn_again_and_the_frames_stay_right():
+    figure = Figure(figsize=(4.0, 3.0), layout="constrained")
+    ax = figure.add_subplot()
+    ax.set(title="a static title", xlabel="time t in s", ylabel="signal in units", xlim=(0, 1), ylim=(-1, 1))
+    ax.yaxis.set_label_coords(-0.2, 0.5)             # as the panels place it: where tick labels do not move it
+    line, = ax.plot(np.linspace(0, 1, 50), np.zeros(50))
+    view = live.LiveFigure(figure, [line], format="png")
+    view.render()
+    draws = []
+    for text in (ax.title, ax.xaxis.label, ax.yaxis.label):
+        def spy(renderer, original=text.draw, text=text):
+            if text.get_visible() and text.get_text():
+                draws.append(text.get_text())
+            return original(renderer)
+        text.draw = spy
+    for step, scale in enumerate([0.5, 3.0, 40.0, 0.2]):
+        line.set_data(np.linspace(0, scale, 50), scale * np.sin(np.linspace(0, 6, 50)))
+        ax.set(xlim=(0, scale), ylim=(-1.1 * scale, 1.1 * scale))        # both limits move: a jump
+        view.render()
+        assert step == 0 or draws == [], f"frame {step} drew {draws} again"
+        fast = pixels(view.widget.value)
+        view.canvas.draw()
+        full = pixels(view.encode())
+        draws.clear()
+        assert np.any(fast != full, axis=2).mean() < 1e-3, f"frame {step} differs from a full redraw"
+    assert view.full_draws == 1
+
+
+def test_a_label_that_tick_labels_crowd_is_drawn_again():
+    figure = Figure(figsize=(4.0, 3.0))
+    ax = figure.add_axes((0.3, 0.15, 0.65, 0.75))
+    ax.set(ylabel="signal", xlim=(0, 1), ylim=(-1, 1))
+    ax.yaxis.set_label_coords(-0.08, 0.5)            # close to the frame: long tick labels reach it
+    line, = ax.plot(np.linspace(0, 1, 50), np.zeros(50))
+    view = live.LiveFigure(figure, [line], format="png")
+    view.render()
+    for step, limits in enumerate([(-123456.0, 123456.0), (-2.0, 2.0), (-1.0, 1.0)]):
+        ax.set_ylim(*limits)
+        ax.ticklabel_format(axis="y", style="plain")
+        view.render()
+        fast = pixels(view.widget.value)
+        view.canvas.draw()
+        full = pixels(view.encode())
+        assert np.any(fast != full, axis=2).mean() < 1e-3, f"frame {step} differs from a full redraw"
+
+
+def test_a_y_tick_label_at_the_bottom_of_the_frame_is_not_cut_by_the_kept_x_axis():
+    """Only the y limits move, and a y tick label sits on the frame's bottom edge: all of it is drawn."""
+    figure = Figure(figsize=(4.0, 3.0), layout="constrained")
+    ax = figure.add_subplot()
+    ax.set(xlabel="time t in s", ylabel="signal", xlim=(0, 1), ylim=(-120, 30))
+    line, = ax.plot(np.linspace(0, 1, 50), np.zeros(50))
+    view = live.LiveFigure(figure, [line], format="png")
+    view.render()
+    for step, limits in enumerate([(-150, 30), (-90, 30), (-95, 33), (-120, 30)]):
+        ax.set_ylim(*limits)
+        view.render()
+        fast = pixels(view.widget.value)
+        view.canvas.draw()
+        full = pixels(view.encode())
+        frame = ax.get_window_extent()
+        height = fast.shape[0]
+        corner = (slice(height - int(frame.y0), height), slice(0, int(frame.x0)))    # left of and below the frame
+        assert not np.any(fast[corner] != full[corner]), f"frame {step}: the corner under the y labels differs"

@@ -73,6 +73,8 @@ class LiveFigure:
         self._background = None
         self._background_state = {}
         self._cells = None
+        self._crowded = {}
+        self._reaching = {}
 
     def _axes_state(self) -> dict:
         """Per axes, what makes its part of the background stale: limits and watched texts."""
@@ -116,21 +118,54 @@ class LiveFigure:
         face = np.asarray(self.figure.get_facecolor()) * 255
         for ax in changed:
             x0, y0, x1, y1 = self._cells[ax]
-            kept = [self._kept_legend(ax, renderer, pixels), self._kept_x_axis(ax, pixels)]
-            kept = [item for item in kept if item is not None]
+            x_axis = self._kept_x_axis(ax, pixels)
+            kept = [item for item in (self._kept_legend(ax, renderer, pixels), x_axis) if item is not None]
+            labels = [ax.title, ax.yaxis.label] + ([] if x_axis else [ax.xaxis.label])
+            texts = [(text, text.get_text(), *self._text_block(text, renderer, pixels)) for text in labels
+                     if text.get_visible() and text.get_text()]
             pixels[height - y1:height - y0, x0:x1] = face.astype(np.uint8)
             # What does not change with the new limits is pasted back instead of drawn again: a legend
-            # outside the frame, and the x axis' labels when only the y limits moved (text is most of
-            # what redrawing an axes costs).
+            # outside the frame, the x axis' labels when only the y limits moved, the title and the axis
+            # labels (text is most of what redrawing an axes costs).
             for hide, _, _ in kept:
                 hide(True)
+            for text, *_ in texts:
+                text.set_text("")            # not set_visible: a hidden title loses its place in the draw
             ax.draw(renderer)
             for hide, region, block in kept:
                 hide(False)
                 pixels[region] = block
+            self._restore_texts(texts, renderer, pixels, face.astype(np.uint8))
         self._background = self.canvas.copy_from_bbox(self.figure.bbox)
         self._show_moving(visible)
         self.axes_draws += len(changed)
+
+    @staticmethod
+    def _text_block(text, renderer, pixels):
+        """The window extent of ``text``, its pixel region and a copy of the pixels there."""
+        box = text.get_window_extent(renderer)
+        height, width = pixels.shape[:2]
+        x0, x1 = max(int(np.floor(box.x0)) - 1, 0), min(int(np.ceil(box.x1)) + 1, width)
+        y0, y1 = max(int(np.floor(box.y0)) - 1, 0), min(int(np.ceil(box.y1)) + 1, height)
+        region = (slice(height - y1, height - y0), slice(x0, x1))
+        return box, region, pixels[region].copy()
+
+    def _restore_texts(self, texts, renderer, pixels, face) -> None:
+        """Paste the title and axis labels back, or draw them where something else was drawn in their place.
+
+        A text is drawn again if it moved, or if the axes drew anything (tick labels, a ``×10^n``
+        offset) into its box now or in the frame before (or in the full draw, where nobody looked):
+        then its old pixels are not its own.
+        """
+        for text, string, box, region, block in texts:
+            text.set_text(string)
+            crowded = bool(np.any(pixels[region][..., :3] != face[:3]))
+            moved = not np.allclose(text.get_window_extent(renderer).bounds, box.bounds)
+            if crowded or moved or self._crowded.get(text, True):
+                text.draw(renderer)
+            else:
+                pixels[region] = block
+            self._crowded[text] = crowded
 
     @staticmethod
     def _kept_legend(ax, renderer, pixels):
@@ -147,10 +182,29 @@ class LiveFigure:
         region = (slice(height - y1, height - y0), slice(x0, x1))
         return (lambda hidden: legend.set_visible(not hidden)), region, pixels[region].copy()
 
+    @staticmethod
+    def _y_label_reaches_band(ax) -> bool:
+        """Whether a y tick label at the current limits sits low enough to reach below the frame."""
+        if not ax.yaxis.get_visible() or not ax.yaxis._major_tick_kw.get("label1On", True):
+            return False
+        low, high = sorted(ax.get_ylim())
+        ticks = [tick for tick in ax.yaxis.get_majorticklocs() if low <= tick <= high]
+        if not ticks:
+            return False
+        frame = ax.get_window_extent()
+        bottom = ax.transData.transform([(ax.get_xlim()[0], tick) for tick in ticks])[:, 1].min()
+        size = ax.yaxis.get_major_ticks()[0].label1.get_fontsize() * ax.figure.dpi / 72.0
+        return bool(bottom - frame.y0 < 0.75 * size)
+
     def _kept_x_axis(self, ax, pixels):
         """How to hide the x labels of ``ax`` and the pixels below its frame, if its x limits did not change."""
         before = self._background_state.get(ax)
         if before is None or tuple(ax.get_xlim()) != tuple(before[:2]) or ax.xaxis.get_label_position() != "bottom":
+            return None
+        # A y tick label at the bottom of the frame reaches down into the band: then the band's old
+        # pixels hold a piece of the old label (this frame's or, remembered, the last one's).
+        reaches, self._reaching[ax] = self._reaching.get(ax, True), self._y_label_reaches_band(ax)
+        if reaches or self._reaching[ax]:
             return None
         height = pixels.shape[0]
         x0, y0, x1, _ = self._cells[ax]

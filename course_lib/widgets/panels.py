@@ -99,6 +99,22 @@ def fixed_title(ax) -> None:
         ax.set_title(ax.get_title(), y=1.0)
 
 
+class _PlainTicks(mpl_ticker.ScalarFormatter):
+    """Tick labels as plain text, the ``×10^n`` offset in mathtext.
+
+    With ``useMathText`` every label is laid out by mathtext, about 2 ms a label: a jump of
+    the sliders that rescales all the axes of an explorer redraws some sixty of them. The
+    labels look the same in plain text (the font and the minus sign are the same).
+    """
+
+    def __call__(self, x, pos=None):
+        label = super().__call__(x, pos)
+        prefix, suffix = "$\\mathdefault{", "}$"
+        if label.startswith(prefix) and label.endswith(suffix):
+            return label[len(prefix):-len(suffix)]
+        return label
+
+
 def steady_axes(*axes) -> None:
     """Tick labels and axis labels that keep their place while the limits change.
 
@@ -110,12 +126,11 @@ def steady_axes(*axes) -> None:
     for ax in axes:
         fixed_ylabel(ax)
         fixed_title(ax)
-        if ax.get_yscale() == "linear":
-            ax.ticklabel_format(axis="y", style="sci", scilimits=(-3, 4), useMathText=True)
-            ax.yaxis.set_major_locator(mpl_ticker.MaxNLocator(6))
-        if ax.get_xscale() == "linear":
-            ax.ticklabel_format(axis="x", style="sci", scilimits=(-3, 4), useMathText=True)
-            ax.xaxis.set_major_locator(mpl_ticker.MaxNLocator(6))
+        for name, axis in (("y", ax.yaxis), ("x", ax.xaxis)):
+            if axis.get_scale() == "linear":
+                axis.set_major_formatter(_PlainTicks(useMathText=True))
+                ax.ticklabel_format(axis=name, style="sci", scilimits=(-3, 4))
+                axis.set_major_locator(mpl_ticker.MaxNLocator(6))
 
 
 def phase_limits(phase_deg, include=()) -> tuple[float, float]:
