@@ -1,8 +1,10 @@
 """The case study's checks: right answers by several routes pass, the usual mistakes fail with a hint."""
 
+import control
 import numpy as np
 import pytest
 import scipy.linalg
+import sympy
 
 from course_lib import design, models
 from course_lib.checks import CheckFailed, case_study
@@ -12,9 +14,9 @@ pytestmark = pytest.mark.unit
 TASK = case_study.TASK
 
 
-def routh_boundary():
+def routh_boundary(arm=TASK.new_arm):
     """The third Hurwitz condition solved for Kp by hand (a quadratic)."""
-    k, Bm, Jm, Bl, Jl, Td = (*(TASK.base[n] for n in ("k", "Bm", "Jm", "Bl", "Jl")), TASK.Td)
+    k, Bm, Jm, Bl, Jl, Td = (*(arm[n] for n in ("k", "Bm", "Jm", "Bl", "Jl")), TASK.Td)
     a0, a1, a2 = Jm * Jl, Bm * Jl + Bl * Jm, k * (Jm + Jl) + Bm * Bl
     # a1 a2 k (B + Kp Td) - a1^2 k Kp - a0 k^2 (B + Kp Td)^2 = 0
     B = Bm + Bl
@@ -23,17 +25,33 @@ def routh_boundary():
     return min(r.real for r in np.roots(coefficients) if r.real > 0)
 
 
-@pytest.mark.parametrize("answer", [routh_boundary(), case_study.critical_gain(), np.float64(0.75), [0.75]])
+def boundary_by_poles(arm=TASK.new_arm):
+    """Where the closed-loop poles of link-feedback PD cross the imaginary axis (bisection)."""
+    plant = models.elastic_joint(**arm)
+    low, high = 0.0, 100.0
+    for _ in range(60):
+        Kp = 0.5 * (low + high)
+        controller = np.array([[Kp * TASK.Td]])      # u = Kp (r - θ_l) - Kp Td θ_l' for r = 0: a state feedback
+        K = Kp * plant.C + controller @ (plant.C @ plant.A)
+        low, high = (Kp, high) if np.all(np.linalg.eigvals(plant.A - plant.B @ K).real < 0) else (low, Kp)
+    return 0.5 * (low + high)
+
+
+@pytest.mark.parametrize("answer", [routh_boundary(), boundary_by_poles(), np.float64(routh_boundary()),
+                                    [routh_boundary()], sympy.Float(routh_boundary()),
+                                    sympy.nsimplify(round(routh_boundary(), 6))])
 def test_task1_accepts_the_exact_boundary(answer, capsys):
-    case_study.task1(answer)
+    as_graded(case_study.task1, answer)
     assert capsys.readouterr().out.startswith("✅")
 
 
-@pytest.mark.parametrize("answer, words", [(3.0, "approximation \\(3.5\\)"), (0.5, "not on the stability"),
-                                           (-0.75, "positive"), ("0.75 Nm", "single number")])
+@pytest.mark.parametrize("answer, words", [
+    (6.0, "approximation \\(3.5\\)"), (0.75, "base arm"), (case_study.critical_gain(Td=5.0, **TASK.new_arm), "seconds"),
+    (0.006, "seconds"), (0.105, "without overshoot"), (float("inf"), "motor feedback"), (1.5, "not on the stability"),
+    (-2.196, "positive"), ("2.2 Nm", "single number")])
 def test_task1_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
-        case_study.task1(answer)
+        as_graded(case_study.task1, answer)
 
 
 @pytest.mark.parametrize("Td, parameters", [(0.005, {}), (0.001, dict(k=8.0)), (0.02, dict(k=0.2, Jl=4e-3)),
@@ -54,8 +72,9 @@ def test_task2_accepts_lqr_and_pole_placement(capsys):
     plant = models.elastic_joint(**TASK.new_arm)
     K_lqr = lqr([200, 0.1, 200, 0.1], 120.0)
     K_placed = design.place_poles(plant.A, plant.B, np.linalg.eigvals(plant.A - plant.B @ K_lqr))
-    for answer in (K_lqr, K_placed, K_lqr[0].tolist()):
-        case_study.task2(answer)
+    K_control = control.lqr(plant, np.diag([200, 0.1, 200, 0.1]), 120.0)[0]
+    for answer in (K_lqr, K_placed, K_lqr[0].tolist(), K_lqr.T, K_control, lqr([300, 0.1, 300, 0.1], 150.0)):
+        as_graded(case_study.task2, answer)
         assert capsys.readouterr().out.startswith("✅")
 
 
@@ -63,27 +82,47 @@ def test_task2_accepts_lqr_and_pole_placement(capsys):
     (lambda: -lqr([200, 0.1, 200, 0.1], 120.0), "sign convention"),
     (lambda: lqr([100, 0.1, 100, 0.1], 30.0), "torque reaches"),
     (lambda: lqr([100, 0.1, 100, 0.1], 200.0), "too slow"),
+    (lambda: lqr([1e3, 0.01, 1e3, 0.01], 500.0), "overshoots"),             # fast, but it rings
+    (lambda: lqr([200, 0.1, 200, 0.1], 120.0)[:, [2, 3, 0, 1]], "state order"),   # motor states first
+    (lambda: [-1, 0, 3, 0], "overshoots"),
     (lambda: lqr([200, 0.1, 200, 0.1], 120.0)[:, :3], "four gains"),
+    (lambda: [np.nan, 0.0, 0.0, 0.0], "finite"),
+    (lambda: "K", "four numbers"),
+    (lambda: [0, 0, 0, 0], "open loop"),
 ])
 def test_task2_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
-        case_study.task2(answer())
+        as_graded(case_study.task2, answer())
 
 
-@pytest.mark.parametrize("answer", [-120.0, [-120.0] * 4, [-110, -120, -130, -125],
-                                    [-120 + 10j, -120 - 10j, -120, -120]])
+def test_task2_asks_for_the_gain_alone_when_given_what_lqr_returns():
+    plant = models.elastic_joint(**TASK.new_arm)
+    with pytest.raises(CheckFailed, match="control.lqr returns"):
+        case_study.task2(control.lqr(plant, np.diag([200, 0.1, 200, 0.1]), 120.0))
+
+
+def conjugate_pairs_to_rounding():
+    """Two pairs written as r e^(j(π ± φ)): their real parts differ in the last digit."""
+    return [r * np.exp(1j * (np.pi + sign * phi)) for r, phi in ((130, 0.2), (110, 0.1)) for sign in (1, -1)]
+
+
+@pytest.mark.parametrize("answer", [-120.0, -120, [-120.0] * 4, [-110, -120, -130, -125],
+                                    [-120 + 10j, -120 - 10j, -120, -120], conjugate_pairs_to_rounding(),
+                                    np.roots(np.poly([-110, -120, -130, -125]))])
 def test_task3_accepts_observer_poles_within_the_bound(answer, capsys):
-    case_study.task3(answer)
+    as_graded(case_study.task3, answer)
     assert capsys.readouterr().out.startswith("✅")
 
 
 @pytest.mark.parametrize("answer, words", [(-200.0, "less far left"), (-40.0, "further left"),
+                                           ([-120 + 300j, -120 - 300j, -120, -120], "imaginary parts"),
                                            ([120.0] * 4, "left half plane"), ([-120 + 10j, -120, -120, -120],
                                                                               "conjugates"),
-                                           ([-120.0] * 3, "four observer poles")])
+                                           ([-120.0] * 3, "four observer poles"), ([np.nan] * 4, "finite"),
+                                           ("fast", "as numbers")])
 def test_task3_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
-        case_study.task3(answer)
+        as_graded(case_study.task3, answer)
 
 
 def composite(slow, fast, order="exact"):

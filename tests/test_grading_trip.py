@@ -22,6 +22,23 @@ def test_numbers_arrays_and_linear_systems_arrive_as_themselves():
     assert isinstance(plant, control.TransferFunction)
 
 
+def test_numbers_of_other_types_arrive_as_the_plain_numbers_they_equal():
+    """A symbolic solution or a fraction is a number a student may well hand in."""
+    from decimal import Decimal
+    from fractions import Fraction
+
+    import sympy
+
+    answers = (sympy.Float(0.75), sympy.Integer(3), sympy.Rational(3, 4), Fraction(3, 4), Decimal("0.75"),
+               sympy.sqrt(2), sympy.Float(1.0) + 2 * sympy.I, [sympy.Float(0.5), 1])
+    arrived = as_graded(received, *answers)
+    assert arrived[:7] == (0.75, 3, 0.75, 0.75, 0.75, pytest.approx(2 ** 0.5), 1 + 2j)
+    assert [type(value) for value in arrived[:7]] == [float, int, float, float, float, float, complex]
+    assert arrived[7] == [0.5, 1]
+    (symbol,) = as_graded(received, sympy.Symbol("x"))
+    assert isinstance(symbol, Unsupported)
+
+
 def test_a_nonlinear_system_does_not_cross():
     plant = control.nlsys(lambda t, x, u, p: -x + u, None, states=1, inputs=1, outputs=1, name="plant")
     (arrived,) = as_graded(received, plant)

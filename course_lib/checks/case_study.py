@@ -1,8 +1,9 @@
 """Checks of the case study "Control of a single-link elastic-joint robot arm".
 
-Task 1: the critical PD gain for feedback of the link position (base parameters, T_d = 5 ms).
-Task 2: an LQR (or any state-feedback) gain for a new arm (k = 2 N m/rad, J_l = 8e-4 kg m^2)
-whose step response rises (10-90 %) within 0.05 s with the torque within 2 N m.
+Task 1: the critical PD gain for feedback of the link position, for a new arm (k = 2 N m/rad,
+J_l = 8e-4 kg m^2, T_d = 5 ms).
+Task 2: an LQR (or any state-feedback) gain for the new arm whose step response rises (10-90 %)
+within 0.05 s, overshoots by at most 5 % and settles (5 %) within 0.15 s, with the torque within 2 N m.
 Task 3: observer poles that keep the link response under a 0.05 rad measurement error within
 0.015 rad of the response with the true states (the report's LQR design, base parameters).
 Task 4: a composite (singular-perturbation) gain on ``(x, z)`` for the base arm in the report's
@@ -14,7 +15,6 @@ References are computed from :func:`course_lib.models.elastic_joint` with the ta
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,6 +36,8 @@ class CaseStudyTask:
     new_arm: dict = field(default_factory=lambda: dict(k=2.0, Bm=0.015, Jm=4e-4, Bl=0.0, Jl=8e-4))
     rise_time: float = 0.05
     torque_limit: float = 2.0
+    overshoot: float = 5.0
+    settling: float = 0.15
     error: float = 0.05
     deviation: float = 0.015
     Q: tuple = (100.0, 0.1, 100.0, 0.1)
@@ -100,27 +102,51 @@ def _critical_gain_by_poles(Td: float, feedback: str, **values) -> float:
 
 
 def task1(Kp_critical) -> None:
-    """Task 1: the critical gain of PD control with feedback of the link position."""
-    with Check("Task 1 (critical gain, link-position feedback)") as check:
+    """Task 1: the critical gain of PD control with feedback of the link position, for the new arm."""
+    with Check("Task 1 (critical gain, link-position feedback, the new arm)") as check:
+        try:
+            infinite = bool(np.size(Kp_critical) == 1 and np.isinf(np.asarray(Kp_critical, dtype=float)).all())
+        except (TypeError, ValueError):
+            infinite = False
+        if infinite:
+            raise CheckFailed("with link feedback the loop does turn unstable at a finite gain (it is motor "
+                              "feedback, collocated with the torque, that is stable for every Kp > 0).")
         value = as_number("Kp_critical", Kp_critical)
-        exact = critical_gain()
-        p = TASK.base
-        approximation = (p["Jl"] / p["Jm"] * p["Bm"] + p["Jm"] / p["Jl"] * p["Bl"]) / TASK.Td
-        if np.isclose(value, approximation, rtol=1e-3):
-            raise CheckFailed("that is the approximation (3.5), which drops B_m B_l against k (J_m + J_l) and "
-                              "uses the second Hurwitz condition only: the third condition is the binding one.")
+        arm = TASK.new_arm
+        exact = critical_gain(**arm)
+        approximation = (arm["Jl"] / arm["Jm"] * arm["Bm"] + arm["Jm"] / arm["Jl"] * arm["Bl"]) / TASK.Td
+        known = [
+            (approximation, "that is the approximation (3.5), the second Hurwitz condition's bound: the third "
+                            "condition, a1 a2 a3 - a1² a4 - a0 a3² > 0, binds first here."),
+            (critical_gain(**TASK.base), "that is the base arm's critical gain: this arm has k = 2 N m/rad and "
+                                         "J_l = 8e-4 kg m²."),
+            (critical_gain(Td=1e3 * TASK.Td, **arm), "T_d goes in seconds (5 ms = 0.005 s), not in milliseconds."),
+            (approximation / 1e3, "T_d goes in seconds (5 ms = 0.005 s), not in milliseconds."),
+            (0.105, "0.105 is the report's gain without overshoot, not the limit of stability."),
+        ]
+        for wrong, hint in known:
+            if np.isclose(value, wrong, rtol=2e-3):
+                raise CheckFailed(hint)
         check.require(value > 0, "a critical gain is positive: the loop is stable for small Kp > 0.")
         check.require(np.isclose(value, exact, rtol=2e-3),
                       "at this gain the closed loop is not on the stability boundary: find where the Routh "
                       "conditions a1 a2 - a0 a3 > 0 and a1 a2 a3 - a1² a4 - a0 a3² > 0 first fail, with "
-                      "a3 = k (B_m + B_l + Kp T_d) and a4 = k Kp.")
+                      "a3 = k (B_m + B_l + Kp T_d) and a4 = k Kp, for this arm's k and J_l.")
         check.passed(f"Kp = {value:.4g}: a pair of closed-loop poles on the imaginary axis")
 
 
 def _state_feedback(A, B, K):
-    K = np.real_if_close(np.asarray(K, dtype=complex if np.iscomplexobj(K) else float)).astype(float).reshape(-1)
+    if isinstance(K, tuple) and len(K) == 3:
+        raise CheckFailed("pass the gain K only: control.lqr returns (K, S, E).")
+    try:
+        K = np.real_if_close(np.asarray(K, dtype=complex)).reshape(-1)
+        K = np.asarray(K, dtype=float)
+    except (TypeError, ValueError):
+        raise CheckFailed(f"K should be four numbers (one gain per state θ_l, θ_l', θ_m, θ_m'), got {K!r}.") from None
     if K.size != 4:
         raise CheckFailed(f"K should have four gains (one per state θ_l, θ_l', θ_m, θ_m'), got {K.size}.")
+    if not np.all(np.isfinite(K)):
+        raise CheckFailed("the gains must be finite numbers.")
     return K.reshape(1, 4)
 
 
@@ -133,11 +159,12 @@ def _step(A, B, K, t):
 
 
 def task2(K) -> None:
-    """Task 2: a state-feedback gain for the new arm: rise time and torque limit."""
+    """Task 2: a state-feedback gain for the new arm: rise time, a well-damped response, torque limit."""
     with Check("Task 2 (LQR design under a torque limit)") as check:
         plant = models.elastic_joint(**TASK.new_arm)
         A, B = plant.A, plant.B
         K = _state_feedback(A, B, K)
+        check.require(np.any(K != 0.0), "K = 0 leaves the arm in open loop: it has a pole at 0 and never settles.")
         poles = np.linalg.eigvals(A - B @ K)
         if not analysis.is_stable(poles):
             if analysis.is_stable(np.linalg.eigvals(A + B @ K)):
@@ -147,16 +174,23 @@ def task2(K) -> None:
                               "did you use the new arm's matrices (k = 2, J_l = 8e-4)?")
         t = sim.time_grid(1.0, 4001)
         y, u = _step(A, B, K, t)
-        metrics = analysis.step_metrics(t, y, 1.0)
+        metrics = analysis.step_metrics(t, y, 1.0, settling_band=0.05)
         peak = float(np.max(np.abs(u)))
         check.require(peak <= TASK.torque_limit * 1.001,
                       f"the torque reaches {peak:.3g} N m at the step (u(0) = K1 + K3): weight the input more "
                       "(a larger R) or the positions less.")
+        check.require(metrics.overshoot <= TASK.overshoot,
+                      f"the link overshoots by {metrics.overshoot:.2g} % and rings (poles "
+                      f"{analysis.format_poles(poles)}): weight the velocities more, or check that the gains are "
+                      "in the state order θ_l, θ_l', θ_m, θ_m'.")
+        check.require(np.isfinite(metrics.settling_time) and metrics.settling_time <= TASK.settling,
+                      f"the link takes {metrics.settling_time:.3g} s to settle within 5 %: a slow or lightly "
+                      "damped pole remains (poles " + analysis.format_poles(poles) + ").")
         check.require(metrics.rise_time <= TASK.rise_time,
                       f"the rise time (10–90 %) is {metrics.rise_time:.3g} s, too slow: weight the positions "
                       "more (or R less), within the torque limit.")
-        check.passed(f"rise time {metrics.rise_time:.3g} s, torque at most {peak:.3g} N m, "
-                     f"poles {analysis.format_poles(poles)}")
+        check.passed(f"rise time {metrics.rise_time:.3g} s, overshoot {metrics.overshoot:.2g} %, settling "
+                     f"{metrics.settling_time:.3g} s, torque at most {peak:.3g} N m, poles {analysis.format_poles(poles)}")
 
 
 def _lqr(A, B):
@@ -183,34 +217,60 @@ def observer_deviation(observer_poles) -> float:
     return float(np.max(np.abs(with_error - without)))
 
 
-@functools.lru_cache(maxsize=1)
-def _best_location() -> float:
-    """The common location of the four observer poles with the smallest deviation (a scan)."""
-    locations = -np.logspace(np.log10(50.0), np.log10(500.0), 40)
-    return float(locations[np.argmin([observer_deviation([p] * 4) for p in locations])])
+def _conjugate_pairs(poles: np.ndarray) -> np.ndarray | None:
+    """The poles with each complex one paired exactly with its conjugate (None if some have no partner).
+
+    Poles typed or computed (``np.roots``, ``r e^(±jφ)``) pair up only to rounding.
+    """
+    scale = max(float(np.abs(poles).max()), 1e-300)
+    tolerance = 1e-9 * scale
+    real = poles[np.abs(poles.imag) <= tolerance].real
+    upper, lower = poles[poles.imag > tolerance], list(poles[poles.imag < -tolerance])
+    if len(upper) != len(lower):
+        return None
+    for pole in upper:
+        partner = min(range(len(lower)), key=lambda i: abs(lower[i] - np.conj(pole)))
+        if abs(lower.pop(partner) - np.conj(pole)) > 1e-6 * scale:
+            return None
+    return np.concatenate([real, upper, np.conj(upper)])
 
 
 def task3(observer_poles) -> None:
     """Task 3: observer poles that keep the response within the bound under the measurement error."""
     with Check("Task 3 (observer poles and a measurement error)") as check:
-        poles = np.atleast_1d(np.asarray(observer_poles, dtype=complex))
+        try:
+            poles = np.atleast_1d(np.asarray(observer_poles, dtype=complex)).reshape(-1)
+        except (TypeError, ValueError):
+            raise CheckFailed(f"give the observer poles as numbers, got {observer_poles!r}.") from None
         if poles.size == 1:
             poles = np.repeat(poles, 4)
         check.require(poles.size == 4, f"give the four observer poles (or one for all four), got {poles.size}.")
+        check.require(np.all(np.isfinite(poles)), "the observer poles must be finite numbers.")
         check.require(np.all(poles.real < 0), "observer poles must lie in the left half plane, or the estimate "
                                               "runs away from the state.")
-        check.require(np.allclose(np.sort_complex(poles), np.sort_complex(np.conj(poles))),
-                      "complex observer poles come with their conjugates.")
+        paired = _conjugate_pairs(poles)
+        check.require(paired is not None, "complex observer poles come with their conjugates.")
+        poles = paired
         deviation = observer_deviation(poles)
         if deviation > TASK.deviation:
-            direction = ("further left: the estimate converges too slowly" if np.mean(poles.real) > _best_location()
-                         else
-                         "less far left: a fast observer closes the position error with a burst in the velocity "
-                         "estimates, and the torque follows it (peaking)")
             raise CheckFailed(f"the link angle deviates by {deviation:.3g} rad from the response with the true "
-                              f"states; move the observer poles {direction}.")
+                              f"states; {_observer_advice(poles, deviation)}")
         check.passed(f"largest deviation {deviation:.3g} rad ≤ {TASK.deviation:g} rad")
 
+
+def _observer_advice(poles: np.ndarray, deviation: float) -> str:
+    """Which change of the poles helps: found by trying it (further left, less far left, less oscillatory)."""
+    damped = poles.real + 0.0j
+    tries = {"move the poles less far left: a fast observer closes the position error with a burst in the "
+             "velocity estimates, and the torque follows it (peaking)": 0.7 * poles,
+             "move the poles further left: the estimate converges too slowly": 1.4 * poles}
+    if np.any(np.abs(poles.imag) > np.abs(poles.real)):
+        tries["give the poles smaller imaginary parts: lightly damped observer poles make the estimate ring"] = damped
+    advice, best = "", deviation
+    for text, moved in tries.items():
+        if np.all(moved.real < 0) and (value := observer_deviation(moved)) < best:
+            advice, best = text, value
+    return advice or "bring the poles together near the best single location of a scan (try a few values)."
 
 def _two_time_scale():
     return design.elastic_joint_two_time_scale(**TASK.base, k1=TASK.k1)

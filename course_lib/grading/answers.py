@@ -11,6 +11,8 @@ nothing in it can run code when it is read:
 - numpy arrays and scalars of a numeric or boolean dtype (kept as arrays and
   numpy scalars of the same dtype and shape); other objects that ``numpy.asarray``
   turns into such an array, as that array;
+- other numbers (sympy numbers, ``fractions.Fraction``, ``decimal.Decimal``: objects with
+  ``__float__`` or ``__complex__``) as the ``int``, ``float`` or ``complex`` they equal;
 - ``list``, ``tuple`` and ``dict`` of those (dict keys: str, int, float or bool);
 - python-control systems: a ``TransferFunction`` as its numerator and denominator
   coefficients, a ``StateSpace`` as its matrices, each with ``dt``, its name and
@@ -50,6 +52,8 @@ from typing import Any
 from builtins import (  # noqa: E402, A004
     all, bool, callable, complex, dict, float, getattr, hasattr, int, isinstance, len, list, map, str, tuple, type,
 )
+
+from numbers import Integral
 
 import numpy as np
 
@@ -136,6 +140,9 @@ def _encode(value: Any, arrays: _Arrays, depth: int = 0) -> dict:
         return {"type": "function", "name": str(getattr(value, "__name__", type(value).__name__))}
     if isinstance(value, (int, float, str)):  # subclasses of the plain types
         return _encode(_plain(value), arrays, depth)
+    number = _as_number(value)
+    if number is not None:
+        return _encode(number, arrays, depth)
     try:  # other array-likes (array.array, memoryview, objects with __array__), as a check's np.asarray sees them
         array = np.asarray(value)
     except Exception:  # noqa: BLE001 - any object at all may be given
@@ -143,6 +150,19 @@ def _encode(value: Any, arrays: _Arrays, depth: int = 0) -> dict:
     if array is not None and array.dtype.kind in _NUMERIC_KINDS:
         return {"type": "ndarray", "ref": arrays.add(array)}
     return {"type": "unsupported", "kind": _article(type(value).__name__)}
+
+
+def _as_number(value: Any) -> int | float | complex | None:
+    """A number given as another type (sympy, fractions, decimal) as the plain number it equals, else None."""
+    if isinstance(value, Integral):
+        return int(value)
+    for convert, method in ((float, "__float__"), (complex, "__complex__")):
+        if hasattr(type(value), method):
+            try:
+                return convert(value)
+            except (TypeError, ValueError, OverflowError):  # a symbolic expression, say: not a number
+                continue
+    return None
 
 
 def _plain(value: Any) -> Any:

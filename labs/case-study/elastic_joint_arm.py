@@ -76,8 +76,9 @@ def metrics(t, y):
 # $$J_l \ddot\theta_l + B_l \dot\theta_l + M g l \sin\theta_l + k(\theta_l - \theta_m) = 0, \qquad
 # J_m \ddot\theta_m + B_m \dot\theta_m - k(\theta_l - \theta_m) = u .$$
 #
-# Without gravity this is `models.elastic_joint`, states $(\theta_l, \dot\theta_l, \theta_m, \dot\theta_m)$,
-# output $\theta_l$; with gravity `models.elastic_joint_gravity`. (The report's 2.2 leaves out $B_m\dot\theta_m$;
+# Without gravity this is `models.elastic_joint`, states $(\theta_l, \dot\theta_l, \theta_m, \dot\theta_m)$
+# in rad and rad/s, input the motor torque $u$ in N m, output $\theta_l$; $k$ in N m/rad, $B_l$, $B_m$ in
+# N m s/rad, $J_l$, $J_m$ in kg m². With gravity it is `models.elastic_joint_gravity`. (The report's 2.2 leaves out $B_m\dot\theta_m$;
 # its simulation listings keep it, and so do we.) Its equilibria without torque are
 # $\theta_l = \theta_m = n\pi$; linearized at the hanging position the gravity adds $Mgl$ to the link's
 # stiffness — which is why the report designs on the model without gravity and cancels the
@@ -136,22 +137,41 @@ for ax, fb in zip(axes[:2], ["motor", "link"]):
     ax.plot(np.roots(pd_open_loop(fb, **BASE)[1]).real, np.roots(pd_open_loop(fb, **BASE)[1]).imag, "kx")
     ax.set(xlim=(-120, 20), ylim=(-100, 100), title=f"root locus, {fb} feedback", xlabel="Re s", ylabel="Im s")
     ax.axvline(0, color="0.5", lw=0.8)
-f = np.logspace(0, 2, 2000)
-peaks = {}
-for fb in ["motor", "link"]:
-    num, den = pd_open_loop(fb, **BASE, Td=0.0)
+f = np.logspace(0, 2, 20000)
+
+
+def relative_maxima(fb, p):
+    """|G / Kp| without T_d and the frequencies (Hz) of its relative maxima: the peaks the report reads."""
+    num, den = pd_open_loop(fb, **p, Td=0.0)
     magnitude = np.abs(np.polyval(num, 2j * np.pi * f) / np.polyval(den, 2j * np.pi * f))
-    axes[2].loglog(f, magnitude, label=f"{fb} feedback")
-    peaks[fb] = f[np.argmax(magnitude * (f > 3))]
+    return magnitude, f[scipy.signal.find_peaks(magnitude)[0]]
+
+
+for fb in ["motor", "link"]:
+    axes[2].loglog(f, relative_maxima(fb, BASE)[0], label=f"{fb} feedback")
 axes[2].set(xlabel="frequency f in Hz", ylabel="|G / Kp| without T_d", title="frequency responses")
 axes[2].legend()
 plt.show()
-print(f"resonance peaks: motor feedback {peaks['motor']:.3g} Hz (report 9.87), "
-      f"link feedback {peaks['link']:.3g} Hz (report 9.07)")
+REPORT_PEAKS = {"base": ("9.87 Hz", "9.07 Hz"), "k = 4": ("16.55 Hz", "16.55 Hz"),
+                "J_l = 0.0012": ("7.64 Hz", "almost gone"), "B_l = 0.015": ("9.71 Hz", "gone (10.35 Hz: a corner)")}
+peaks = {name: [relative_maxima(fb, p)[1] for fb in ("motor", "link")] for name, p in SETS.items()}
+for name, (motor, link) in peaks.items():
+    shown = ["none" if v.size == 0 else ", ".join(f"{x:.3g} Hz" for x in v) for v in (motor, link)]
+    print(f"{name:>13}: relative maxima, motor feedback {shown[0]}, link feedback {shown[1]}   "
+          f"(report {REPORT_PEAKS[name][0]}, {REPORT_PEAKS[name][1]})")
 
 # %% [markdown]
-# The motor-feedback peak is the resonance $\sqrt{k(J_m + J_l)/(J_m J_l)}/2\pi = 10.1$ Hz minus damping; our
-# numbers read the maxima of $|G|$ itself and differ slightly from the report's (read from a plot).
+# The peaks are relative maxima (the pole at 0 makes $|G|$ fall overall). The motor-feedback peak sits
+# below the resonance $\sqrt{k(J_m + J_l)/(J_m J_l)}/2\pi = 10.1$ Hz; the base case reproduces (9.87 Hz,
+# and 8.96 Hz against the 9.07 Hz the report reads off its plot), and so do $J_l = 0.0012$ (7.68 against
+# 7.64 Hz; the link-feedback peak disappears, as the report says) and $B_l = 0.015$ (9.59 against 9.71 Hz;
+# no link-feedback peak, the report's 10.35 Hz being a corner). For $k = 4$ the report's 16.55 Hz does
+# **not** reproduce: the resonance grows with $\sqrt{k}$, $10.1\,\text{Hz}\cdot\sqrt{5} = 22.5$ Hz, and the
+# peaks lie at 22.4 and 22.0 Hz.
+#
+# **Motor feedback is stable for every $K_p > 0$** (Figure 3.9 only approaches the axis): torque and
+# measured angle sit on the same inertia (collocated), and PD control of a passive mechanical system
+# with damping cannot destabilize it. Link feedback is not collocated — the spring lies between them.
 #
 # ### 3.1 The stability boundary (Appendix I)
 #
@@ -177,10 +197,14 @@ print("poles at Kp = 0.75:", analysis.format_poles(np.roots(np.polyadd(pd_open_l
                                                                          0.75 * pd_open_loop("link", **BASE)[0]))))
 
 # %% [markdown]
-# **Where the report goes wrong.** The appendix concludes that the third condition reduces to the same
-# approximate bound (1.17) = (1.6) and that the exact boundary is always above it. The equations say
-# otherwise for these parameters: the third condition binds at $K_p = 0.75$ (a pair on the imaginary axis at
-# $\pm j50$, i.e. 8 Hz), four times below the approximation's $3$. Figure I.1 against the stiffness:
+# **Where the report goes wrong.** The appendix approximates both conditions "for large stiffness or small
+# link damping" and concludes that the boundary is (3.5), $K_p < 3$. That is the second condition's bound
+# (and, as the report says, its exact form (1.5) lies above it). But here the **third** condition binds, at
+# $K_p = 0.75$ (a pair on the imaginary axis at $\pm j50$, i.e. 8 Hz), four times lower. Its term
+# $a_1^2 a_4$ is negligible only for $k \gg B_m J_l/((J_m + J_l) T_d) = 1.5$ N m/rad: a small link damping
+# does not make it small, and the report's $k = 0.8$ is not large. So the claim that "the critical gain
+# is independent of the stiffness" does not hold either. Figure 1.1 against the stiffness: the exact
+# boundary approaches 3 only for a stiff joint (2.85 at $k = 30$):
 
 # %%
 stiffness = np.logspace(-1, 1.5, 30)
@@ -224,13 +248,23 @@ for name, fb, gain, report in cases:
     pd_results[(name, fb, gain)] = (tr, ts, os_, poles)
     print(f"{name:>13} {fb:>5} Kp = {gain:<5}: Tr {tr:.3g} s, Ts(5 %) {ts:.3g} s, overshoot {os_:.2g} %"
           + (f"   (report {report[0]}, {report[1]})" if report[0] else "   (report: overshoot 8.3 %)"))
+PD_GAIN = {"base": 0.105, "k = 4": 0.105, "J_l = 0.0012": 0.045, "B_l = 0.015": 0.35}   # link feedback, no overshoot
 print("poles, base Kp = 0.105:", analysis.format_poles(pd_results[("base", "link", 0.105)][3]),
-      "(report −10.73 ± 5.83j, −8.02 ± 58.67j: its 5.83 is a misprint)")
+      "(report −10.73 ± 5.83j, −8.02 ± 58.67j: the text reads 5.83, the equations give 5.89)")
 
 # %% [markdown]
 # With $J_l = 0.0012$ at $K_p = 0.105$ we find about 10 % overshoot where the report reads 8.3 % from its
-# plot. A larger link inertia needs a smaller gain; link damping allows a larger one; a stiffer joint
-# does **not** allow a larger gain (the boundary above hardly depends on $k$).
+# plot. The gains *without overshoot* are the trade-off: a larger link inertia needs a smaller one, link
+# damping allows a larger one, and a stiffer joint leaves it at 0.105. The *stability* boundary moves
+# differently — a stiffer joint and a larger link inertia both raise it:
+
+# %%
+for label, changes in [("k = 0.1, 0.8, 4, 30", [dict(k=v) for v in (0.1, 0.8, 4.0, 30.0)]),
+                       ("J_l = 1e-4, 4e-4, 1.2e-3, 4e-3", [dict(Jl=v) for v in (1e-4, 4e-4, 1.2e-3, 4e-3)])]:
+    print(f"critical Kp for {label}:", ", ".join(f"{case_study.critical_gain(**c):.3g}" for c in changes))
+
+# %% [markdown]
+# So what limits a good PD response here is the resonance it must not excite, not the stability boundary.
 #
 # ## 4 State-space design
 #
@@ -319,7 +353,29 @@ tr_t, ts_t, _ = metrics(t_ss, state_step(BASE, K_base)[0])
 print(f"estimated states: Tr {tr_o:.3g} s, Ts {ts_o:.3g} s (report 0.048, 0.088); "
       f"true states: Tr {tr_t:.3g} s, Ts {ts_t:.3g} s (report 0.052, 0.088)")
 
+
+def estimated_step(observer_poles, error):
+    """Link angle of the LQR loop on the observer's estimate; the observer starts `error` rad above the arm."""
+    L = design.observer_gain(A, C, observer_poles)
+    loop = np.block([[A - B @ K_base, B @ K_base], [np.zeros((4, 4)), A - L @ C]])
+    start = np.concatenate([np.zeros(4), -error * np.array([1.0, 0.0, 1.0, 0.0])])
+    return sim.simulate(loop, drive, np.eye(8)[:1], [[0.0]], t_ss, np.ones(t_ss.size), x0=start)[0]
+
+
+y_true = state_step(BASE, K_base)[0]
+tr_minus, ts_minus, _ = metrics(t_ss, estimated_step([-200.0] * 4, -0.05))
+print(f"observer 0.05 rad below instead: Tr {tr_minus:.3g} s, Ts {ts_minus:.3g} s")
+for location in (-200.0, -300.0):
+    deviation = np.max(np.abs(estimated_step([location] * 4, 0.05) - y_true))
+    print(f"observer poles at {location:g}: largest |θ_l − θ_l with the true states| = {deviation:.3g} rad")
+
 # %% [markdown]
+# The report's 0.048 s fits an observer that starts 0.05 rad *below* the arm (0.0499 s) better than one
+# above it: the sign of its error is not given. It adds that the difference to the true-state response
+# "could be reduced even further by placing the poles farther to the left" — it grows instead (−300 against
+# −200 above): a fast observer closes the position error with a burst in the velocity estimates, and the
+# state feedback passes that burst on to the torque. Task 3 asks for poles that do better.
+#
 # ## 5 Nonlinear control
 #
 # **Feedback linearization.** With $f$, $g$ of (5.4), the vector fields $g, \mathrm{ad}_f g, \mathrm{ad}_f^2 g,
@@ -339,6 +395,25 @@ for _ in range(3):
 D = sp.Matrix.hstack(*fields)
 print("det[g, ad_f g, ad_f² g, ad_f³ g] =", sp.factor(sp.simplify(D.det())))
 print("ad_f g, ad_f² g constant:", all(not field.free_symbols & {x1, x2, x3, x4} for field in fields[:3]))
+
+# %% [markdown]
+# The new coordinates are the output and its derivatives along $f$: $z_1 = \theta_l$, $z_{i+1} = L_f z_i$,
+# and the input first shows in $\dot z_4 = L_f z_4 + (L_g z_4)\,u = a(x) + u/\beta$:
+
+# %%
+z_coordinates = [x1]
+for _ in range(3):
+    z_coordinates.append(sp.expand((sp.Matrix([z_coordinates[-1]]).jacobian(X) * f_vec)[0]))
+a_of_x = sp.expand((sp.Matrix([z_coordinates[-1]]).jacobian(X) * f_vec)[0])
+gain_of_u = sp.simplify((sp.Matrix([z_coordinates[-1]]).jacobian(X) * g_vec)[0])
+print("z3 =", sp.collect(z_coordinates[2], [Jl_]))
+print("z4 =", sp.factor_terms(z_coordinates[3]))
+print("L_g z4 = 1/β, β =", sp.simplify(1 / gain_of_u))
+state = np.array([0.7, -1.2, 0.4, 2.5])
+values_at = dict(zip([k_, Bm_, Jm_, Bl_, Jl_, M_, g_, l_], [0.8, 0.015, 4e-4, 0.015, 4e-4, 0.02, 9.8065, 0.5]))
+symbolic = float(a_of_x.subs(values_at).subs(dict(zip([x1, x2, x3, x4], state))))
+library = design.ElasticArm(k=0.8, Bm=0.015, Jm=4e-4, Bl=0.015, Jl=4e-4, M=0.02, l=0.5).drift(state)
+print(f"a(x) at x = {state.tolist()}: symbolic {symbolic:.6g}, design.ElasticArm.drift {library:.6g}")
 
 # %% [markdown]
 # $T(x) = (x_1, x_2, \ddot\theta_l, \dddot\theta_l)$ (5.29) turns the arm into four integrators with
@@ -368,8 +443,11 @@ for error, style in [(0.0, "-"), (0.05, "--")]:
     axes[0].plot(t_nl, nonlinear.x[0], style, label=f"nonlinear, error {error} rad")
     axes[0].plot(t_nl, linear.x[0], ":", color="0.3")
     axes[1].plot(t_nl, 1e3 * (nonlinear.x[0] - linear.x[0]), style, label=f"error {error} rad")
-    print(f"measurement error {error} rad: largest |θ_l nonlinear − θ_l linear| = "
-          f"{np.max(np.abs(nonlinear.x[0] - linear.x[0])):.2g} rad")
+    difference = np.abs(nonlinear.x[0] - linear.x[0])
+    above = np.nonzero(difference > 1e-4)[0]
+    print(f"measurement error {error} rad: largest |θ_l nonlinear − θ_l linear| = {difference.max():.2g} rad"
+          + (f" at {t_nl[np.argmax(difference)]:.3g} s, above 0.1 mrad until {t_nl[above[-1]]:.3g} s"
+             if above.size else ""))
 axes[0].set(xlabel="time t in s", ylabel="link angle θ_l in rad", title="nonlinear arm (lines), linear (dotted)")
 axes[1].set(xlabel="time t in s", ylabel="difference in mrad", title="nonlinear − linear")
 axes[0].legend(fontsize=8)
@@ -379,8 +457,8 @@ plt.show()
 # %% [markdown]
 # Without a measurement error the nonlinear loop is the linear one to the integrator's precision (the
 # report's claim). With the error, the controller linearizes at $\hat x \ne x$ while the observer converges,
-# so for a few milliseconds the cancellation is inexact: "nearly identical", as the report's Figure 5.3
-# says, not exactly.
+# so while the estimate converges the cancellation is inexact, and the difference it leaves peaks near
+# 50 ms and dies out within 0.2 s: "nearly identical", as the report's Figure 5.3 says, not exactly.
 
 # %% [markdown]
 # ## 6 Singular perturbation
@@ -441,8 +519,8 @@ for fast, composite in sp_designs.items():
           f"{analysis.format_poles(np.linalg.eigvals(A_unscaled + B_unscaled @ composite.gain))}")
 
 # %% [markdown]
-# The **exact** design iterates $L$ and $G_s$ to their fixed point (`order="exact"`): the gains change by at
-# most 7 % and every pole lands where it was asked for. The first-order design ($L$ at $\epsilon = 0$)
+# The **exact** design iterates $L$ and $G_s$ to their fixed point (`order="exact"`): the gains change by
+# less than 8 % and every pole lands where it was asked for. The first-order design ($L$ at $\epsilon = 0$)
 # is further off, which is why the report corrects to second order:
 
 # %%
@@ -510,7 +588,7 @@ plt.show()
 # - the first design's torque at the step is $-G_{11} = 3.645$ N m, not 3.0: the report's own comparison
 #   ("about two and a half times" the LQR's 1.41 N m) fits 3.6, not 3.0;
 # - the second design asks for $-G_{11} = 11.52$ N m, and the listing clips it to its limit of 9 N m for
-#   the first 0.6 ms: the report's "initial value of 9.0 N m" is the clipping limit.
+#   about half a millisecond: the report's "initial value of 9.0 N m" is the clipping limit.
 #
 # Against LQR the composite design is half as fast for two and a half times the torque; the report says
 # so, and puts it down to LQR's optimization: pole placement on the rigid model is easy to reason about
@@ -522,8 +600,13 @@ plt.show()
 # Every number the report states, beside what its equations give here (times: rise 10–90 %, settling 5 %).
 
 # %%
-rows = [("PD poles, base, Kp = 0.105", "−10.73 ± j5.83, −8.02 ± j58.67",
-         analysis.format_poles(pd_results[("base", "link", 0.105)][3]), "5.83 is a misprint of 5.89")]
+rows = []
+for name, (motor_peak, link_peak) in REPORT_PEAKS.items():
+    ours = ["none" if v.size == 0 else ", ".join(f"{x:.3g} Hz" for x in v) for v in peaks[name]]
+    rows.append((f"resonance peaks (motor, link), {name}", f"{motor_peak}, {link_peak}", f"{ours[0]}, {ours[1]}",
+                 "does not reproduce: √k scaling gives 22.5 Hz" if name == "k = 4" else "relative maxima"))
+rows.append(("PD poles, base, Kp = 0.105", "−10.73 ± j5.83, −8.02 ± j58.67",
+             analysis.format_poles(pd_results[("base", "link", 0.105)][3]), "the text reads 5.83, the equations give 5.89"))
 for (name, fb, gain), report in zip(pd_results, [(0.219, 0.312), (0.232, 0.316), ("8.3 % overshoot", ""),
                                                  (0.527, 0.75), (0.121, 0.182), (0.11, 0.164)]):
     tr, ts, os_, _ = pd_results[(name, fb, gain)]
@@ -535,6 +618,12 @@ rows.append(("critical gain, link feedback", "(3.5) gives 3.0", f"{case_study.cr
              "the third Hurwitz condition binds, not (1.6)"))
 rows.append(("poles at −80: Tr, Ts, u(0)", "0.061 s, unreadable, 7.5 N m",
              f"{tr80:.3g} s, {ts80:.3g} s, {u80[0]:.3g} N m", "u(0) = K1 + K3 exactly"))
+REPORT_LQR_POLES = {"base": "−20.15 ± j54.28, −35.94, −58.69", "k = 4": "−21.21 ± j138.48, −33.66 ± j11.88",
+                    "J_l = 0.0012": "−22.65 ± j32.55, −27.68 ± j9.97", "B_l = 0.015": "not given"}
+REPORT_LQR_CLAIMS = {"base": ("0.3 rad; the −80 design's times, ~1/4 of PD's", "reproduces"),
+                     "k = 4": ("0.1 rad; almost one fourth of the PD's times", "2.9, not 4"),
+                     "J_l = 0.0012": ("0.33 rad; about five times as fast", "reproduces"),
+                     "B_l = 0.015": ("0.42 rad; not even twice as fast", "reproduces")}
 report_lqr = {"base": ("−0*69037 0.0264752 2.11025 0.0389741", "0.053, 0.087"),
               "k = 4": ("−0.501667 0.011113 150167 0.02889", "0.08, 0.122"),
               "J_l = 0.0012": ("−0.09479 0.0354828 0.911287 0.0252579", "0.096, 0.158"),
@@ -544,11 +633,17 @@ for name, (gains, times) in report_lqr.items():
     rows.append((f"LQR {name}: K", gains, " ".join(f"{v:.6g}" for v in K[0]),
                  {"base": "OCR of −0.696037", "k = 4": "OCR of 1.50167", "B_l = 0.015": "sign typo: +0.0726"}
                  .get(name, "reproduces")))
-    rows.append((f"LQR {name}: Tr, Ts", times + " s", f"{tr:.3g}, {ts:.3g} s", "reproduces"))
+    rows.append((f"LQR {name}: poles", REPORT_LQR_POLES[name], analysis.format_poles(poles), "reproduce"))
+    rows.append((f"LQR {name}: Tr, Ts", times + " s", f"{tr:.3g}, {ts:.3g} s", "reproduce"))
+    pd_rise = pd_results[next(key for key in pd_results if key[0] == name and key[2] == PD_GAIN[name])][0]
+    rows.append((f"LQR {name}: max θ_l − θ_m; faster than PD", REPORT_LQR_CLAIMS[name][0],
+                 f"{defl:.2g} rad; {pd_rise / tr:.2g} times (Tr)", REPORT_LQR_CLAIMS[name][1]))
 rows.append(("LQR base: torque, deflection", "< 1.4 N m, 0.3 rad",
              f"{lqr_results['base'][4]:.3g} N m, {lqr_results['base'][5]:.2g} rad", "1.41: read from a plot"))
-rows.append(("observer −200: Tr, Ts (estimated)", "0.048, 0.088 s", f"{tr_o:.3g}, {ts_o:.3g} s",
-             "depends on the sign of the error"))
+rows.append(("observer −200: Tr, Ts (estimated)", "0.048, 0.088 s",
+             f"{tr_o:.3g}, {ts_o:.3g} s (observer above); {tr_minus:.3g}, {ts_minus:.3g} s (below)",
+             "the report does not give the sign of the error"))
+rows.append(("observer −200: Tr, Ts (true states)", "0.052, 0.088 s", f"{tr_t:.3g}, {ts_t:.3g} s", "reproduce"))
 unscaled_poles = {fast: np.linalg.eigvals(A_unscaled + B_unscaled @ composite.gain)
                   for fast, composite in sp_designs.items()}
 rows.append(("composite (fast −45): G", "−3.645 −0.290029 18.4631 0.485576",
@@ -561,13 +656,16 @@ for fast, stated, why in [(-45.0, "0.120, 0.180 s, 3.0 N m", "u(0) = −G11 = 3.
     tr, ts, _ = sp_metrics[fast]
     rows.append((f"composite (fast {fast:g}): Tr, Ts, u(0)".replace("-", "−"), stated,
                  f"{tr:.3g}, {ts:.3g} s, {sp_runs[fast][2][0]:.3g} N m", why))
+rows.append(("composite (fast −45) against PD (base)", "a little more than half the times",
+             f"{sp_metrics[-45.0][0] / pd_results[('base', 'link', 0.105)][0]:.2g} (Tr), "
+             f"{sp_metrics[-45.0][1] / pd_results[('base', 'link', 0.105)][1]:.2g} (Ts)", "reproduces"))
 rows.append(("reflected link mass", "0.02 kg", "Ml²/100² = 5e-05 kg m²", "0.02 kg reflects the torque (1/N)"))
 
 
 def markdown_table(header, rows):
     """The rows as a Markdown table, rendered by the notebook (numbers with a true minus sign)."""
     def cell(value):
-        return re.sub(r"(?<![\w.])-(?=\d)", "−", str(value))
+        return re.sub(r"(?<![\w.])-(?=\d)", "−", str(value)).replace("|", "\\|")
 
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(cell(value) for value in row) + " |" for row in rows]
@@ -651,12 +749,21 @@ pd_explorer
 # ## 9 Explore: LQR weights
 #
 # The diagonal of $Q$ (log scale) and $R$ for one of the four parameter sets; the LQR step and torque
-# against the PD design with the report's gain for that set.
+# against the PD design with the report's gain for that set. (The PD torque is drawn after the step: the
+# derivative of the reference step adds an impulse $K_p T_d\,\delta(t)$ at $t = 0$, $5\cdot10^{-4}$ N m s
+# in the base case, which no real drive delivers — in practice the derivative acts on the measurement.)
 
 # %% tags=["nbval-ignore-output"]
-PD_GAIN = {"base": 0.105, "k = 4": 0.105, "J_l = 0.0012": 0.045, "B_l = 0.015": 0.35}
 t_lqr = sim.time_grid(0.4, 801)
 PD_REFERENCE = {name: pd_step("link", PD_GAIN[name], SETS[name], t_lqr)[0] for name in SETS}
+
+
+def pd_torque(y, Kp, t, Td=TD):
+    """The PD torque Kp (1 - θ_l) - Kp Td θ_l' after the step (the step's impulse Kp Td δ(t) left out)."""
+    return Kp * (1.0 - y) - Kp * Td * np.gradient(y, t)
+
+
+PD_TORQUE = {name: pd_torque(PD_REFERENCE[name], PD_GAIN[name], t_lqr) for name in SETS}
 PLANTS = {name: models.elastic_joint(**p) for name, p in SETS.items()}
 
 
@@ -668,7 +775,8 @@ def lqr_frame(parameters, q1, q2, q3, q4, R):
     poles = np.linalg.eigvals(plant.A - plant.B @ K)
     tr, ts, os_ = metrics(t_lqr, y)
     return widgets.Frame(
-        {"response": widgets.TimeData(t_lqr, {"y": y, "m": m, "pd": PD_REFERENCE[parameters], "u": u},
+        {"response": widgets.TimeData(t_lqr, {"y": y, "m": m, "pd": PD_REFERENCE[parameters], "u": u,
+                                              "u_pd": PD_TORQUE[parameters]},
                                       include=(0.0, 1.0)),
          "poles": widgets.PoleZeroData(poles)},
         {"K": " ".join(f"{v:.3g}" for v in K[0]), "rise time": widgets.fmt(tr, "s"),
@@ -687,7 +795,8 @@ lqr_explorer = widgets.Explorer(
      "R": widgets.Param(1.0, 1e4, 100.0, label="R", **weight)},
     [[widgets.TimePanel([widgets.Curve("pd", "PD (report's gain)", "--", color="0.5"),
                          widgets.Curve("y", "LQR link θ_l"), widgets.Curve("m", "LQR motor θ_m", ":")],
-                        "angle", "rad", effort=[widgets.Curve("u", "LQR torque")], effort_unit="N m",
+                        "angle", "rad", effort=[widgets.Curve("u_pd", "PD", "--", color="0.5"),
+                                                widgets.Curve("u", "LQR torque", color="C0")], effort_unit="N m",
                         legend="inside")],
      [widgets.PoleZeroPanel(title="closed-loop poles")]],
     title="LQR weights", figsize=(8.6, 4.2), readout_columns=3)
@@ -757,21 +866,24 @@ arm_explorer
 # %% [markdown]
 # ## 11 Exercises
 #
-# **Task 1.** The critical gain $K_p$ of PD control with feedback of the link position (base parameters,
-# $T_d = 5$ ms), from the Routh conditions or the closed-loop poles.
+# **Task 1.** A new arm: a stiffer joint $k = 2$ N m/rad and a heavier link $J_l = 8\cdot10^{-4}$ kg m² (the
+# other values as in the base case). The critical gain $K_p$ of PD control with feedback of the link position,
+# $T_d = 5$ ms, from the Routh conditions or the closed-loop poles.
 
 # %% exercise="cs.task1" tags=["exercise"]
 # BEGIN SOLUTION
-Kp_critical = float(min(third))
+new_arm = {k_: 2.0, Bm_: 0.015, Jm_: 4e-4, Bl_: 0, Jl_: 8e-4, Td_: TD}
+Kp_critical = min(r for r in sp.solve(sp.Eq((a1 * a2 * a3 - a1**2 * a4 - a0 * a3**2).subs(new_arm), 0), Kp) if r > 0)
 # END SOLUTION
 
 # %% grade={"id": "cs.task1", "points": 2} tags=["check"]
 case_study.task1(Kp_critical)
 
 # %% [markdown]
-# **Task 2.** A new arm, $k = 2$ N m/rad, $J_l = 8\cdot10^{-4}$ kg m² (the other values as in the base case):
-# a state-feedback gain `K_new_arm` (1 × 4, $u = -Kx + (K_1 + K_3) r$) whose step rises (10–90 %) within 0.05 s
-# with the torque never above 2 N m. LQR with weights of your choice is the intended route.
+# **Task 2.** The same new arm: a state-feedback gain `K_new_arm` (1 × 4 on $(\theta_l, \dot\theta_l, \theta_m,
+# \dot\theta_m)$, $u = -Kx + (K_1 + K_3) r$) whose step rises (10–90 %) within 0.05 s, overshoots by at most
+# 5 % and settles (5 %) within 0.15 s, with the torque never above 2 N m. LQR with weights of your choice
+# is the intended route.
 
 # %% exercise="cs.task2" tags=["exercise"]
 # BEGIN SOLUTION
@@ -784,7 +896,7 @@ case_study.task2(K_new_arm)
 # %% [markdown]
 # **Task 3.** The base case with the report's LQR design and a 0.05 rad error in the initial link and motor
 # positions: observer poles (four, or one for all) for which the link angle stays within 0.015 rad of the
-# response with the true states. (The report's −200 does not: try it and find out why.)
+# response with the true states. (Section 4 showed that the report's −200 does not, and −300 does worse.)
 
 # %% exercise="cs.task3" tags=["exercise"]
 # BEGIN SOLUTION
@@ -811,10 +923,13 @@ case_study.task4(G_composite)
 # %% [markdown]
 # ## Key takeaways
 #
-# - The joint's compliance caps a PD loop: with link feedback it turns unstable at $K_p = 0.75$ (base case),
-#   and a stiffer joint does not raise that gain; link damping and a small link inertia help.
-# - Full state feedback (LQR) is four to five times faster at a similar torque; the report's LQR gains and
-#   poles all reproduce (up to a sign typo and two misread digits).
+# - The joint's compliance caps a PD loop: the resonance limits the gain without overshoot (0.105 in the
+#   base case, with $k = 0.8$ and $k = 4$ alike), and with link feedback the loop turns unstable at a
+#   critical gain the report's approximation overestimates fourfold ($K_p = 0.75$, not 3). Motor feedback,
+#   collocated with the torque, is stable for every gain.
+# - Full state feedback (LQR) rises 1.5 to 5.5 times faster than the PD designs (4.2 times in the base
+#   case) and pays with torque: 1.41 N m at the step against the PD's 0.105 N m (plus its derivative
+#   kick). The report's LQR gains and poles all reproduce (up to a sign typo and two misread digits).
 # - Feedback linearization in the link coordinates (position, velocity, acceleration, jerk) recovers the
 #   linear response exactly; the nonlinear observer's error is exactly linear because the nonlinearity
 #   depends on the measured angle only.
