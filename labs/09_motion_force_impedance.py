@@ -634,7 +634,7 @@ widgets.curve_explorer(
     [widgets.CurvesPanel([widgets.Curve("theta", "θ"), widgets.Curve("theta_ref", "θ_ref", "--")], "angle", "deg",
                          xlabel="", include=(0.0, 95.0)),
      widgets.CurvesPanel([widgets.Curve("error", "θ_ref − θ", color="C3")], "error", "deg", xlabel="", include=(0.0,)),
-     widgets.CurvesPanel([widgets.Curve("u", "torque u", color="C2")], "torque", "N·m", include=(0.0,))],
+     widgets.CurvesPanel([widgets.Curve("u", None, color="C2")], "torque u", "N·m", include=(0.0,))],
     title="Hands-on 9: the rigid joint under PD + feedforward, tracking a ramp",
 )
 
