@@ -52,6 +52,20 @@ def run_lab(source: Path) -> tuple[float, list[dict]]:
     return elapsed, [json.loads(line) for line in lines if line.startswith("{")]
 
 
+IMPORTS = ("import control, sympy, scipy.signal, ipywidgets\n"
+           "import course_lib\nfrom course_lib import analysis, design, models, plots, sim, widgets")
+
+
+def import_time() -> float:
+    """What the first cell of every lab pays in a fresh kernel: the imports alone."""
+    notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(IMPORTS)])
+    client = nbclient.NotebookClient(notebook, timeout=600, kernel_name="python3")
+    with client.setup_kernel():
+        start = time.perf_counter()
+        client.execute_cell(notebook.cells[0], 0)
+        return time.perf_counter() - start
+
+
 def main(paths: list[str]) -> int:
     sources = [Path(p).resolve() for p in paths] or sorted(
         p for p in (ROOT / "labs").rglob("*.py") if ".ipynb_checkpoints" not in p.parts)
@@ -95,7 +109,10 @@ def main(paths: list[str]) -> int:
     print("\nLab execution, top to bottom in a fresh kernel")
     for lab, elapsed in runs:
         print(f"{lab:<24} {elapsed:6.1f} s")
-    print(f"{'all labs':<24} {sum(e for _, e in runs):6.1f} s   (targets: each < 15 s, all < 60 s)")
+    imports = import_time()
+    print(f"{'all labs':<24} {sum(e for _, e in runs):6.1f} s   (targets: each < 15 s, the case study < 30 s)")
+    print(f"{'of which imports':<24} {imports * len(runs):6.1f} s   ({imports:.1f} s in each fresh kernel: numpy, scipy, "
+          "python-control, matplotlib, sympy, ipywidgets)")
     return 0
 
 
