@@ -48,6 +48,7 @@ def test_task1_accepts_the_exact_boundary(answer, capsys):
 @pytest.mark.parametrize("answer, words", [
     (6.0, "approximation \\(3.5\\)"), (0.75, "base arm"), (case_study.critical_gain(Td=5.0, **TASK.new_arm), "seconds"),
     (0.006, "seconds"), (0.105, "without overshoot"), (float("inf"), "motor feedback"), (1.5, "not on the stability"),
+    (2.19, "four significant digits"),
     (-2.196, "positive"), ("2.2 Nm", "single number")])
 def test_task1_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
@@ -73,7 +74,8 @@ def test_task2_accepts_lqr_and_pole_placement(capsys):
     K_lqr = lqr([200, 0.1, 200, 0.1], 120.0)
     K_placed = design.place_poles(plant.A, plant.B, np.linalg.eigvals(plant.A - plant.B @ K_lqr))
     K_control = control.lqr(plant, np.diag([200, 0.1, 200, 0.1]), 120.0)[0]
-    for answer in (K_lqr, K_placed, K_lqr[0].tolist(), K_lqr.T, K_control, lqr([300, 0.1, 300, 0.1], 150.0)):
+    for answer in (K_lqr, K_placed, K_lqr[0].tolist(), K_lqr.T, K_control, lqr([300, 0.1, 300, 0.1], 150.0),
+                   sympy.Matrix(K_lqr)):
         as_graded(case_study.task2, answer)
         assert capsys.readouterr().out.startswith("✅")
 
@@ -89,6 +91,8 @@ def test_task2_accepts_lqr_and_pole_placement(capsys):
     (lambda: [np.nan, 0.0, 0.0, 0.0], "finite"),
     (lambda: "K", "four numbers"),
     (lambda: [0, 0, 0, 0], "open loop"),
+    (lambda: lqr([200, 0.1, 200, 0.1], 120.0) + 3j, "complex gains"),
+    (lambda: lqr([200, 0.1, 200, 0.1], 120.0)[:, [0, 2, 1, 3]], "state order"),   # (θ_l, θ_m, θ_l', θ_m')
 ])
 def test_task2_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):
@@ -125,6 +129,13 @@ def test_task3_names_the_usual_mistakes(answer, words):
         as_graded(case_study.task3, answer)
 
 
+def placed_without_eps(poles):
+    """The report's slip: poles placed on the loop whose fast equations are not divided by ε."""
+    form = design.elastic_joint_two_time_scale(**TASK.base, k1=TASK.k1)
+    A = np.block([[form.A11, form.A12], [form.A21, form.A22]])
+    return -design.place_poles(A, np.vstack([form.B1, form.B2]), poles)
+
+
 def composite(slow, fast, order="exact"):
     return design.composite_control(design.elastic_joint_two_time_scale(**TASK.base, k1=TASK.k1), slow, fast,
                                     order)
@@ -153,7 +164,16 @@ def test_task4_accepts_composite_designs_that_meet_the_specification(answer, cap
     (lambda: composite([-40, -40], [-30, -30]).original_gain, "original states"),
     (lambda: composite([-40, -40], [-30, -30]).gain[:, :3], "four gains"),
     (lambda: [np.nan, 0.0, 0.0, 0.0], "finite"),
-    (lambda: [0.0, 0.0, 0.0, 0.0], "unstable"),
+    (lambda: [0.0, 0.0, 0.0, 0.0], "open loop"),
+    (lambda: composite([-40, -40], [-30, -30]), "\\.gain"),                   # the design, not its gain
+    (lambda: composite([-40, -40], [-30, -30]).gain + 5j, "complex gains"),
+    (lambda: "1,2,3,4", "four numbers"),
+    (lambda: {"G11": -3.0}, "four numbers"),
+    (lambda: placed_without_eps([-40, -40, -95, -95]), "not divided by ε"),    # the report's slip, stable
+    (lambda: placed_without_eps([-40, -40, -30, -30]), "not divided by ε"),
+    (lambda: composite([-25, -25], [-30, -30]).gain, "slowest pole of A \\+ B G is at -25"),
+    (lambda: composite([-40, -40], [-70 * np.sqrt(0.1)] * 2).gain, "slowest pole"),
+    (lambda: composite([-28 + 28j, -28 - 28j], [-30, -30]).gain, "damping ζ = 0.71"),
 ])
 def test_task4_names_the_usual_mistakes(answer, words):
     with pytest.raises(CheckFailed, match=words):

@@ -35,8 +35,11 @@ def test_numbers_of_other_types_arrive_as_the_plain_numbers_they_equal():
     assert arrived[:7] == (0.75, 3, 0.75, 0.75, 0.75, pytest.approx(2 ** 0.5), 1 + 2j)
     assert [type(value) for value in arrived[:7]] == [float, int, float, float, float, float, complex]
     assert arrived[7] == [0.5, 1]
-    (symbol,) = as_graded(received, sympy.Symbol("x"))
-    assert isinstance(symbol, Unsupported)
+    (matrix,) = as_graded(received, sympy.Matrix([[sympy.Rational(1, 2), 2]]))
+    assert matrix.dtype == float and np.array_equal(matrix, [[0.5, 2.0]])
+    for symbolic in (sympy.Symbol("x"), sympy.Matrix([[sympy.Symbol("x"), 1]])):
+        (arrived,) = as_graded(received, symbolic)
+        assert isinstance(arrived, Unsupported)
 
 
 def test_a_nonlinear_system_does_not_cross():

@@ -48,7 +48,11 @@ def test_the_exact_design_places_every_pole_where_it_was_asked(params, slow, fas
 
 
 def test_the_approximate_designs_are_off_by_eps_and_by_eps_squared():
-    """Order 1 misplaces the poles by O(eps), order 2 by O(eps^2): ten times stiffer, sqrt(10) and 10 times closer."""
+    """Order 1 misplaces the poles by O(eps), order 2 by O(eps^2).
+
+    The spring stays the same; k1 ten times larger makes eps sqrt(10) times smaller, and the fast poles,
+    asked for in tau = t / eps, lie that much further left in real time: the time scales separate more.
+    """
     errors = {}
     for k1 in (1e3, 1e4):
         two_scale = design.elastic_joint_two_time_scale(k1=k1)
@@ -109,6 +113,26 @@ def test_bad_input_is_refused_with_a_sentence():
                                two_scale.B2, eps=two_scale.eps)
     with pytest.raises(ValueError, match="to_original is None"):
         _ = design.composite_control(bare, [-30, -30], [-45, -45]).original_gain
+
+
+def test_an_exact_design_whose_time_scales_do_not_separate_says_so():
+    """A generic system with eps large: the fixed-point iteration runs away, and the error says why."""
+    generic = design.TwoTimeScale(np.array([[0.0, 1.0], [-2.0, -1.0]]), np.eye(2), np.eye(2),
+                                  np.array([[-1.0, 2.0], [-3.0, -2.0]]), np.array([[0.0], [1.0]]),
+                                  np.array([[0.0], [1.0]]), eps=5.0)
+    with pytest.raises(ValueError, match="time scales do not separate"):
+        design.composite_control(generic, [-1.0, -2.0], [-3.0, -4.0], "exact")
+
+
+def test_errors_name_the_subsystem_and_refuse_orders_of_the_wrong_type():
+    two_scale = design.elastic_joint_two_time_scale()
+    with pytest.raises(ValueError, match="slow subsystem has 2 states, so slow_poles needs 2"):
+        design.composite_control(two_scale, [-30.0], [-45.0, -45.0])
+    with pytest.raises(ValueError, match="fast subsystem has 2 states, so fast_poles needs 2"):
+        design.composite_control(two_scale, [-30.0, -30.0], [-45.0, -45.0, -45.0])
+    for order in (True, 2.0, "2"):
+        with pytest.raises(ValueError, match="order must be"):
+            design.composite_control(two_scale, [-30.0, -30.0], [-45.0, -45.0], order=order)
 
 
 def test_an_exact_design_that_does_not_settle_says_so(monkeypatch):

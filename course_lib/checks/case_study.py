@@ -128,6 +128,9 @@ def task1(Kp_critical) -> None:
             if np.isclose(value, wrong, rtol=2e-3):
                 raise CheckFailed(hint)
         check.require(value > 0, "a critical gain is positive: the loop is stable for small Kp > 0.")
+        check.require(not np.isclose(value, exact, rtol=1e-2) or np.isclose(value, exact, rtol=2e-3),
+                      "close to the boundary, but not on it: give the critical gain to at least four significant "
+                      "digits.")
         check.require(np.isclose(value, exact, rtol=2e-3),
                       "at this gain the closed loop is not on the stability boundary: find where the Routh "
                       "conditions a1 a2 - a0 a3 > 0 and a1 a2 a3 - a1² a4 - a0 a3² > 0 first fail, with "
@@ -135,19 +138,28 @@ def task1(Kp_critical) -> None:
         check.passed(f"Kp = {value:.4g}: a pair of closed-loop poles on the imaginary axis")
 
 
-def _state_feedback(A, B, K):
-    if isinstance(K, tuple) and len(K) == 3:
-        raise CheckFailed("pass the gain K only: control.lqr returns (K, S, E).")
+def _four_gains(value, name: str, states: str) -> np.ndarray:
+    """``value`` as a 1 x 4 row of finite real gains, or CheckFailed saying what it is instead."""
+    if isinstance(value, tuple) and len(value) == 3 and np.size(value[0]) == 4:
+        raise CheckFailed(f"pass the gain {name} only: control.lqr returns (K, S, E).")
+    if hasattr(value, "gain") or "CompositeControl" in str(getattr(value, "kind", "")):
+        raise CheckFailed(f"pass the gain itself, the design's .gain, as {name}.")
     try:
-        K = np.real_if_close(np.asarray(K, dtype=complex)).reshape(-1)
-        K = np.asarray(K, dtype=float)
+        gains = np.asarray(value, dtype=complex).reshape(-1)
     except (TypeError, ValueError):
-        raise CheckFailed(f"K should be four numbers (one gain per state θ_l, θ_l', θ_m, θ_m'), got {K!r}.") from None
-    if K.size != 4:
-        raise CheckFailed(f"K should have four gains (one per state θ_l, θ_l', θ_m, θ_m'), got {K.size}.")
-    if not np.all(np.isfinite(K)):
+        raise CheckFailed(f"{name} should be four numbers (one gain per state {states}), got {value!r}.") from None
+    if gains.size != 4:
+        raise CheckFailed(f"{name} should have four gains (one per state {states}), got {gains.size}.")
+    if not np.all(np.isfinite(gains)):
         raise CheckFailed("the gains must be finite numbers.")
-    return K.reshape(1, 4)
+    if np.any(np.abs(gains.imag) > 1e-9 * max(1.0, float(np.abs(gains.real).max()))):
+        raise CheckFailed(f"{name} has complex gains: a torque is real, so are the gains (did a pole lose its "
+                          "conjugate?).")
+    return gains.real.reshape(1, 4)
+
+
+def _state_feedback(A, B, K):
+    return _four_gains(K, "K", "θ_l, θ_l', θ_m, θ_m'")
 
 
 def _step(A, B, K, t):
@@ -170,8 +182,8 @@ def task2(K) -> None:
             if analysis.is_stable(np.linalg.eigvals(A + B @ K)):
                 raise CheckFailed("with u = -K x this gain makes the loop unstable, with u = +K x stable: "
                                   "the sign convention of K is u = -K x (K = R⁻¹ Bᵀ S).")
-            raise CheckFailed(f"the closed loop is unstable (poles {analysis.format_poles(poles)}): "
-                              "did you use the new arm's matrices (k = 2, J_l = 8e-4)?")
+            raise CheckFailed(f"the closed loop is unstable (poles {analysis.format_poles(poles)}): did you use the "
+                              "new arm's matrices (k = 2, J_l = 8e-4) and the state order θ_l, θ_l', θ_m, θ_m'?")
         t = sim.time_grid(1.0, 4001)
         y, u = _step(A, B, K, t)
         metrics = analysis.step_metrics(t, y, 1.0, settling_band=0.05)
@@ -253,8 +265,8 @@ def task3(observer_poles) -> None:
         poles = paired
         deviation = observer_deviation(poles)
         if deviation > TASK.deviation:
-            raise CheckFailed(f"the link angle deviates by {deviation:.3g} rad from the response with the true "
-                              f"states; {_observer_advice(poles, deviation)}")
+            raise CheckFailed(f"the link angle deviates by {deviation:.4g} rad (more than {TASK.deviation:g} rad) from "
+                              f"the response with the true states; {_observer_advice(poles, deviation)}")
         check.passed(f"largest deviation {deviation:.3g} rad ≤ {TASK.deviation:g} rad")
 
 
@@ -297,17 +309,31 @@ def _stable_as(G) -> str | None:
     return None
 
 
+def _repeated(poles: np.ndarray) -> bool:
+    """Whether two of the poles coincide (to 1e-4 of their size): the mark of a pole placement."""
+    poles = np.sort_complex(poles)
+    return bool(np.any(np.abs(np.diff(poles)) < 1e-4 * np.abs(poles[1:])))
+
+
+def _shown(poles: np.ndarray) -> str:
+    # A double pole comes out split by rounding (1e-8 of its size): print it as the double pole it is.
+    return analysis.format_poles(np.where(np.abs(poles.imag) < 1e-6 * np.abs(poles), poles.real, poles))
+
+
 def task4(G_composite) -> None:
     """Task 4: a composite gain on (x, z) that settles fast enough within a torque limit."""
     with Check("Task 4 (composite design: settling and torque)") as check:
-        G = np.real_if_close(np.asarray(G_composite, dtype=complex)).astype(float).reshape(-1)
-        check.require(G.size == 4, f"G should have four gains, on x1 = θ_l, x2 = θ_l', z1 and z2; got {G.size}.")
-        check.require(np.all(np.isfinite(G)), "the gains must be finite numbers.")
-        G = G.reshape(1, 4)
-        A, B = _two_time_scale().full
+        G = _four_gains(G_composite, "G", "x1 = θ_l, x2 = θ_l', z1, z2")
+        check.require(np.any(G != 0.0), "G = 0 leaves the arm in open loop: it has a pole at 0 and never settles.")
+        form = _two_time_scale()
+        A, B = form.full
         poles = np.linalg.eigvals(A + B @ G)
-        # A double pole comes out split by rounding (1e-8 of its size): print it as the double pole it is.
-        poles = np.where(np.abs(poles.imag) < 1e-6 * np.abs(poles), poles.real, poles)
+        unscaled = np.block([[form.A11, form.A12], [form.A21, form.A22]]) + np.vstack([form.B1, form.B2]) @ G
+        unscaled_poles = np.linalg.eigvals(unscaled)
+        without_eps = (f"the poles you placed look like those of the loop with the fast equations not divided "
+                       f"by ε ({_shown(unscaled_poles)}), the report's slip: in real time A + B G has "
+                       f"{_shown(poles)}.")
+        placed_without_eps = _repeated(unscaled_poles) and not _repeated(poles)
         if not analysis.is_stable(poles):
             reading = _stable_as(G)
             if reading == "sign":
@@ -317,24 +343,29 @@ def task4(G_composite) -> None:
             if reading == "original":
                 raise CheckFailed("this gain stabilizes the joint on its original states (θ_l, θ_l', θ_m, θ_m'), "
                                   "not on (x, z) = T q: the task's G acts on (x, z) with u = +G (x, z).")
-            raise CheckFailed(f"the closed loop A + B G is unstable (poles {analysis.format_poles(poles)}): "
-                              "the fast equations are divided by ε in real time — is that the matrix you "
-                              "placed the poles of?")
+            raise CheckFailed(without_eps if placed_without_eps else
+                              f"the closed loop A + B G is unstable (poles {_shown(poles)}); the task's form has "
+                              "k1 = 10, ε = 1/√10, and the fast equations divided by ε.")
         t = sim.time_grid(0.5, 5001)
         y, u = composite_step(G, t)
         metrics = analysis.step_metrics(t, y, 1.0, settling_band=0.05)
         peak = float(np.max(np.abs(u)))
         check.require(peak <= TASK.composite_torque * 1.001,
-                      f"the torque reaches {peak:.3g} N m (at the step it is -G11 = {-G[0, 0]:.3g} N m): "
-                      "fast poles further left, and slow ones too, cost torque.")
-        check.require(metrics.overshoot <= TASK.composite_overshoot,
-                      f"the link overshoots by {metrics.overshoot:.2g} %: the slow design asks for real poles "
-                      "— where does A + B G put them?")
+                      without_eps if placed_without_eps else
+                      f"the torque reaches {peak:.3g} N m (at the step it is -G11 = {-G[0, 0]:.3g} N m, and that is "
+                      f"(J_m J_l / k) times the product of the pole magnitudes, for any gain; poles of A + B G: "
+                      f"{_shown(poles)}).")
+        if metrics.overshoot > TASK.composite_overshoot:
+            pair = poles[np.argmax(np.abs(poles.imag) / np.abs(poles))]
+            raise CheckFailed(f"the link overshoots by {metrics.overshoot:.2g} %: A + B G has the pair {_shown(pair)}, "
+                              f"damping ζ = {-pair.real / abs(pair):.2g} (poles {_shown(poles)}).")
         settling = metrics.settling_time
-        check.require(np.isfinite(settling) and settling <= TASK.composite_settling,
-                      (f"the link settles (5 %) in {settling:.3g} s, too slow: " if np.isfinite(settling) else
-                       "the link does not settle (5 %) within 0.5 s: ")
-                      + "the slow poles set the speed, and an approximate design puts them to the right of "
-                        "those asked for (compare eig(A + B G) with them).")
+        if not (np.isfinite(settling) and settling <= TASK.composite_settling):
+            slowest = poles[np.argmax(poles.real)]
+            raise CheckFailed(without_eps if placed_without_eps else
+                              (f"the link settles (5 %) in {settling:.3g} s, too slow: " if np.isfinite(settling) else
+                               "the link does not settle (5 %) within 0.5 s: ")
+                              + f"the slowest pole of A + B G is at {_shown(np.array([slowest]))} (poles "
+                                f"{_shown(poles)}); an approximate design puts them off those asked for.")
         check.passed(f"settles in {settling:.3g} s, overshoot {metrics.overshoot:.2g} %, torque at most "
-                     f"{peak:.3g} N m, poles {analysis.format_poles(poles)}")
+                     f"{peak:.3g} N m, poles {_shown(poles)}")

@@ -182,8 +182,15 @@ class CompositeControl:
         return self.gain @ self.system.to_original
 
 
-def _place(A, B, poles) -> np.ndarray:
-    return -place_poles(A, B, poles)
+def _place(A, B, poles, which: str) -> np.ndarray:
+    """``G`` with ``eig(A + B G) = poles`` for the ``which`` ("slow" or "fast") subsystem."""
+    if len(poles) != A.shape[0]:
+        raise ValueError(f"the {which} subsystem has {A.shape[0]} states, so {which}_poles needs {A.shape[0]} "
+                         f"poles, not {len(poles)}.")
+    try:
+        return -place_poles(A, B, poles)
+    except ValueError as error:
+        raise ValueError(f"the {which} subsystem: {error}") from None
 
 
 def _slow_matrices(system: TwoTimeScale, L: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -233,31 +240,40 @@ def composite_control(system: TwoTimeScale, slow_poles, fast_poles, order: int |
     s = system
     slow_poles = np.atleast_1d(np.asarray(slow_poles, dtype=complex))
     fast_poles = np.atleast_1d(np.asarray(fast_poles, dtype=complex))
-    if order not in (1, 2, "exact"):
+    if not (order == "exact" or (type(order) is int and order in (1, 2))):
         raise ValueError(f"order must be 1, 2 or 'exact', not {order!r}.")
     As0, Bs0 = s.reduced
-    Gs = _place(As0, Bs0, slow_poles)                                    # (6.28)-(6.29)
+    Gs = _place(As0, Bs0, slow_poles, "slow")                            # (6.28)-(6.29)
     L = np.linalg.solve(s.A22, s.A21 + s.B2 @ Gs)                        # (6.30)
     if order == 1:
-        Gf = _place(s.A22, s.B2, fast_poles)
+        Gf = _place(s.A22, s.B2, fast_poles, "fast")
     elif order == 2:
         As, Bs = _slow_matrices(s, L)                                    # (6.32), first order in eps
-        Gs = _place(As, Bs, slow_poles)
-        Gf = _place(s.A22 + s.eps * L @ s.A12, s.B2 + s.eps * L @ s.B1, fast_poles)       # (6.33)-(6.34)
+        Gs = _place(As, Bs, slow_poles, "slow")
+        Gf = _place(s.A22 + s.eps * L @ s.A12, s.B2 + s.eps * L @ s.B1, fast_poles, "fast")   # (6.33)-(6.34)
         L = np.linalg.solve(s.A22, s.A21 + s.B2 @ Gs) + s.eps * np.linalg.solve(
             s.A22, L @ (s.A11 - s.A12 @ L + s.B1 @ Gs))                  # (6.36)
     else:
-        for _ in range(_EXACT_ITERATIONS):
-            Gs = _place(*_slow_matrices(s, L), slow_poles)
-            L_next = _next_L(s, L, Gs)
-            if np.linalg.norm(L_next - L) <= _EXACT_TOLERANCE * max(1.0, np.linalg.norm(L_next)):
+        not_converged = ValueError(
+            f"the exact design did not converge in {_EXACT_ITERATIONS} iterations: for eps = {s.eps:.3g} and "
+            "these poles the slow and the fast time scales do not separate (place the fast poles further from "
+            "the slow ones).")
+        with np.errstate(over="ignore", invalid="ignore"):
+            for _ in range(_EXACT_ITERATIONS):
+                try:
+                    Gs = _place(*_slow_matrices(s, L), slow_poles, "slow")
+                    L_next = _next_L(s, L, Gs)
+                except (ValueError, np.linalg.LinAlgError):
+                    raise not_converged from None
+                if not np.all(np.isfinite(L_next)):
+                    raise not_converged
+                if np.linalg.norm(L_next - L) <= _EXACT_TOLERANCE * max(1.0, np.linalg.norm(L_next)):
+                    L = L_next
+                    break
                 L = L_next
-                break
-            L = L_next
-        else:
-            raise ValueError(f"the exact design did not converge in {_EXACT_ITERATIONS} iterations: eps = "
-                             f"{s.eps:.3g} is too large for the slow and fast time scales to separate.")
-        Gs = _place(*_slow_matrices(s, L), slow_poles)
-        Gf = _place(s.A22 + s.eps * L @ s.A12, s.B2 + s.eps * L @ s.B1, fast_poles)
+            else:
+                raise not_converged
+        Gs = _place(*_slow_matrices(s, L), slow_poles, "slow")
+        Gf = _place(s.A22 + s.eps * L @ s.A12, s.B2 + s.eps * L @ s.B1, fast_poles, "fast")
     return CompositeControl(gain=np.hstack([Gs + Gf @ L, Gf]), slow_gain=Gs, fast_gain=Gf, L=L, order=order,
                             system=s, slow_poles=slow_poles, fast_poles=fast_poles)

@@ -12,7 +12,8 @@ nothing in it can run code when it is read:
   numpy scalars of the same dtype and shape); other objects that ``numpy.asarray``
   turns into such an array, as that array;
 - other numbers (sympy numbers, ``fractions.Fraction``, ``decimal.Decimal``: objects with
-  ``__float__`` or ``__complex__``) as the ``int``, ``float`` or ``complex`` they equal;
+  ``__float__`` or ``__complex__``) as the ``int``, ``float`` or ``complex`` they equal, and
+  arrays of them (a ``sympy.Matrix`` of numbers) as float or complex arrays;
 - ``list``, ``tuple`` and ``dict`` of those (dict keys: str, int, float or bool);
 - python-control systems: a ``TransferFunction`` as its numerator and denominator
   coefficients, a ``StateSpace`` as its matrices, each with ``dt``, its name and
@@ -147,9 +148,21 @@ def _encode(value: Any, arrays: _Arrays, depth: int = 0) -> dict:
         array = np.asarray(value)
     except Exception:  # noqa: BLE001 - any object at all may be given
         array = None
+    if array is not None and array.dtype == object and array.size:   # a sympy Matrix of numbers, say
+        array = _numbers_array(array)
     if array is not None and array.dtype.kind in _NUMERIC_KINDS:
         return {"type": "ndarray", "ref": arrays.add(array)}
     return {"type": "unsupported", "kind": _article(type(value).__name__)}
+
+
+def _numbers_array(array: np.ndarray) -> np.ndarray | None:
+    """An array of number objects (sympy, fractions) as floats or complex numbers, else None."""
+    for dtype in (float, complex):
+        try:
+            return array.astype(dtype)
+        except (TypeError, ValueError):
+            continue
+    return None
 
 
 def _as_number(value: Any) -> int | float | complex | None:

@@ -469,11 +469,14 @@ plt.show()
 # $$\dot x = A_{11} x + A_{12} z + B_1 u, \qquad \epsilon \dot z = A_{21} x + A_{22} z + B_2 u,
 # \qquad x = (\theta_l, \dot\theta_l),$$
 #
-# slow in $x$ and fast in $z$: a stiff spring ($\epsilon$ small) makes $z$ settle quickly. For
-# $\epsilon \to 0$ the slow part is the rigid joint (6.11), $(J_m + J_l)\ddot\theta_l + (B_m + B_l)\dot\theta_l = u$:
-# motor and link as one inertia with their frictions added. `design.elastic_joint_two_time_scale` builds the
-# form (the listing SINGPPPL uses $k_1 = 10$, so $\epsilon = 0.316$); it is the same system as section 2's
-# model in other coordinates:
+# slow in $x$ and fast in $z$. For $\epsilon \to 0$ the slow part is the rigid joint (6.11),
+# $(J_m + J_l)\ddot\theta_l + (B_m + B_l)\dot\theta_l = u$: motor and link as one inertia with their frictions
+# added. `design.elastic_joint_two_time_scale` builds the form (the listing SINGPPPL uses $k_1 = 10$, so
+# $\epsilon = 0.316$); it is the same system as section 2's model in other coordinates. Note what $k_1$ is:
+# for a given spring it only scales $z_2$ and the fast time $\tau = t/\epsilon$ — the gains on the physical
+# states, and the poles, do not depend on it once the fast poles are fixed in real time. What decides how
+# well an approximate design works is how far the fast poles lie from the slow ones (here −142 against −30),
+# not the number $\epsilon$.
 
 # %%
 two_scale = design.elastic_joint_two_time_scale(**BASE, k1=10.0)
@@ -595,6 +598,20 @@ plt.show()
 # (a second-order slow response), but its poles are chosen by hand, not weighed against the torque they cost.
 
 # %% [markdown]
+# **What the torque costs.** With $u = G(x, z) - G_{11} r$ the torque at the step is $-G_{11}$, and for *any*
+# stabilizing gain of this plant, with the reference gain that makes $\theta_l$ settle at $r$, it equals
+# $\frac{J_m J_l}{k}\prod_i |p_i|$: the constant coefficient of the closed-loop polynomial is $\frac{k}{J_m J_l}$
+# times that reference gain. Fast poles are paid for by the
+# product of their magnitudes, whatever the method (LQR included):
+
+# %%
+torque_per_pole_product = BASE["Jm"] * BASE["Jl"] / BASE["k"]
+for label, poles, torque in [("composite, fast −45", sp_designs[-45.0].poles, -sp_designs[-45.0].gain[0, 0]),
+                             ("composite, fast −80", sp_designs[-80.0].poles, -sp_designs[-80.0].gain[0, 0]),
+                             ("LQR (base)", lqr_results["base"][1], K_base[0, 0] + K_base[0, 2])]:
+    print(f"{label:>20}: torque at the step {torque:.4g} N m, (Jm Jl / k) ∏|p_i| = {torque_per_pole_product * np.prod(np.abs(poles)):.4g} N m")
+
+# %% [markdown]
 # ## 7 The report against us
 #
 # Every number the report states, beside what its equations give here (times: rise 10–90 %, settling 5 %).
@@ -614,8 +631,8 @@ for (name, fb, gain), report in zip(pd_results, [(0.219, 0.312), (0.232, 0.316),
     rows.append((f"PD {fb}, {name}, Kp = {gain}: " + ("Tr, Ts" if report[1] else "overshoot"),
                  f"{report[0]}, {report[1]} s" if report[1] else report[0],
                  ours, "reads the 5 % band" if report[1] else "read from a plot"))
-rows.append(("critical gain, link feedback", "(3.5) gives 3.0", f"{case_study.critical_gain():.3g}",
-             "the third Hurwitz condition binds, not (1.6)"))
+rows.append(("critical gain, link feedback", "(3.5) = (1.6) gives 3.0", f"{case_study.critical_gain():.3g}",
+             "the third Hurwitz condition binds first"))
 rows.append(("poles at −80: Tr, Ts, u(0)", "0.061 s, unreadable, 7.5 N m",
              f"{tr80:.3g} s, {ts80:.3g} s, {u80[0]:.3g} N m", "u(0) = K1 + K3 exactly"))
 REPORT_LQR_POLES = {"base": "−20.15 ± j54.28, −35.94, −58.69", "k = 4": "−21.21 ± j138.48, −33.66 ± j11.88",
@@ -651,7 +668,7 @@ rows.append(("composite (fast −45): G", "−3.645 −0.290029 18.4631 0.485576
 for fast, stated in [(-45.0, "−7.37 ± j36.92, −16.55, −77.67"), (-80.0, "−17.30 ± j46.36, −18.72, −125.66")]:
     rows.append((f"composite (fast {fast:g}): poles".replace("-", "−"), stated, analysis.format_poles(sp_designs[fast].poles),
                  f"the report's are those with ε dropped: {analysis.format_poles(unscaled_poles[fast])}"))
-for fast, stated, why in [(-45.0, "0.120, 0.180 s, 3.0 N m", "u(0) = −G11 = 3.645; 3.0 misread"),
+for fast, stated, why in [(-45.0, "0.120, 0.180 s, 3.0 N m", "the text says 3.0; the listing's gains give −G11 = 3.645"),
                           (-80.0, "0.113, 0.166 s, 9.0 N m", "11.52 N m asked, clipped at the 9 N m limit")]:
     tr, ts, _ = sp_metrics[fast]
     rows.append((f"composite (fast {fast:g}): Tr, Ts, u(0)".replace("-", "−"), stated,
