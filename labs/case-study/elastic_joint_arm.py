@@ -118,9 +118,27 @@ for name, p in SETS.items():
     print(f"{name:>13}: poles {analysis.format_poles(np.roots(den))};  zeros of G_om "
           f"{analysis.format_poles(np.roots(num_m))}")
 
+# Figures 3.3 and 3.4: the open-loop poles and the zeros of G_om as the stiffness and the link damping grow
+fig, axes = plt.subplots(1, 2, figsize=(10, 3.4), layout="constrained")
+for ax, (label, values, key) in zip(axes, [("k from 0.1 to 10 N m/rad", np.geomspace(0.1, 10.0, 60), "k"),
+                                          ("B_l from 0 to 0.05 N m s/rad", np.linspace(0.0, 0.05, 60), "Bl")]):
+    tracks = [pd_open_loop("motor", **dict(BASE, **{key: v}), Td=0.0) for v in values]
+    poles_along = np.array([np.roots(den) for _, den in tracks])
+    zeros_along = np.array([np.roots(num) for num, _ in tracks])
+    shade = plt.cm.viridis(np.linspace(0.0, 1.0, values.size))          # dark: smallest value, yellow: largest
+    ax.scatter(poles_along.real, poles_along.imag, color=np.repeat(shade, 4, axis=0), marker="x", s=14,
+               label="poles (dark → yellow: growing)")
+    ax.scatter(zeros_along.real, zeros_along.imag, facecolors="none", edgecolors=np.repeat(shade, 2, axis=0),
+               marker="o", s=16, label="zeros of G_om")
+    ax.set(title=f"open loop as {label}", xlabel="Re s in 1/s", ylabel="Im s in rad/s")
+    ax.axvline(0, color="0.5", lw=0.8)
+    ax.legend(fontsize=8, loc="lower left")
+plt.show()
+
 # %% [markdown]
 # A stiffer joint moves the complex pair and the complex zeros up (the outer branches of the locus go to
-# higher frequencies), the real pole right; link damping moves everything left. The root loci
+# higher frequencies) and the real pole toward the rigid joint's $-(B_m + B_l)/(J_m + J_l)$; link damping
+# moves the pair and the zeros left. The root loci
 # (Figures 3.9, 3.10) and the frequency responses (3.7, 3.8) of the base case:
 
 # %%
