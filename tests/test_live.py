@@ -180,3 +180,23 @@ def test_a_y_tick_label_at_the_bottom_of_the_frame_is_not_cut_by_the_kept_x_axis
         height = fast.shape[0]
         corner = (slice(height - int(frame.y0), height), slice(0, int(frame.x0)))    # left of and below the frame
         assert not np.any(fast[corner] != full[corner]), f"frame {step}: the corner under the y labels differs"
+
+
+def test_a_best_legend_is_placed_where_the_first_frame_leaves_room():
+    """The background is drawn without the curves: "best" is chosen once with them, then pinned."""
+    figure = Figure(figsize=(4.0, 3.0), layout="constrained")
+    ax = figure.add_subplot()
+    ax.set(xlim=(0, 1), ylim=(0, 1))
+    x = np.linspace(0, 1, 50)
+    line, = ax.plot(x, 0.6 + 0.35 * x, label="a curve across the top")   # the upper half is taken
+    ax.legend(loc="best")
+    view = live.LiveFigure(figure, [line], format="png")
+    view.render()
+    box = ax.get_legend().get_window_extent().transformed(ax.transAxes.inverted())
+    points = np.column_stack([x, 0.6 + 0.35 * x])
+    inside = (box.x0 <= points[:, 0]) & (points[:, 0] <= box.x1) & (box.y0 <= points[:, 1]) & (points[:, 1] <= box.y1)
+    assert not np.any(inside), "the legend covers the curve"
+    before = box.bounds
+    line.set_ydata(0.1 + 0.0 * x)                                            # the curve moves under it
+    view.render()
+    assert ax.get_legend().get_window_extent().transformed(ax.transAxes.inverted()).bounds == before

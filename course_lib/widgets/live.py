@@ -94,7 +94,24 @@ class LiveFigure:
         for artist, was_visible in zip(self.moving, visible):
             artist.set_visible(was_visible)
 
+    def _place_legends(self) -> None:
+        """Pin each ``loc="best"`` legend where the first frame's curves leave room for it.
+
+        The background is drawn without the curves, so "best" would not see them and would cover
+        them; one draw with the curves shown finds the place, which then stays.
+        """
+        best = [ax.get_legend() for ax in self.figure.axes if ax.get_legend() is not None
+                and ax.get_legend().get_visible() and ax.get_legend()._loc == 0]   # 0: "best"
+        if not best:
+            return
+        self.canvas.draw()
+        for legend in best:
+            box = legend.get_window_extent().transformed(legend.axes.transAxes.inverted())
+            legend.set_loc((box.x0, box.y0))
+
     def _draw_background(self) -> None:
+        if self._background is None:
+            self._place_legends()
         visible = self._hide_moving()
         self.canvas.draw()
         if self.figure.get_layout_engine() is not None:

@@ -886,7 +886,7 @@ class CurvesPanel(Panel):
             ax.set_ylim(*self.ylim)
         for curve in self.curves:
             self.lines[curve.key] = curve.plot(ax)
-        self._legend(ax, "upper right")
+        self._legend(ax)                 # "best" for the first frame, then pinned (live.LiveFigure)
         steady_axes(ax)
 
     def draw(self, frame: Frame) -> str:
