@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.linalg
 
-from .. import analysis, design, models, sim
+from .. import analysis, design, loops, models, sim
 from . import Check, CheckFailed, as_number
 
 __all__ = ["TASK", "CaseStudyTask", "critical_gain", "task1", "task2", "task3", "task4", "observer_deviation",
@@ -158,16 +158,15 @@ def _four_gains(value, name: str, states: str) -> np.ndarray:
     return gains.real.reshape(1, 4)
 
 
-def _state_feedback(A, B, K):
-    return _four_gains(K, "K", "θ_l, θ_l', θ_m, θ_m'")
+def _link_and_torque(A, B, G, V: float, t) -> tuple[np.ndarray, np.ndarray]:
+    """Link angle (first state) and torque of the step r = 1 under ``u = G x + V r``."""
+    out = sim.simulate_constant(A + B @ G, B * V, np.vstack([np.eye(A.shape[0])[:1], G]), [[0.0], [V]], t)
+    return out[0], out[1]
 
 
 def _step(A, B, K, t):
     """Link angle and torque of the step r = 1 under ``u = -K x + (K1 + K3) r``."""
-    A_cl, V = A - B @ K, K[0, 0] + K[0, 2]
-    C = np.vstack([[1.0, 0.0, 0.0, 0.0], -K])
-    out = sim.simulate(A_cl, B * V, C, [[0.0], [V]], t, np.ones(t.size))
-    return out[0], out[1]
+    return _link_and_torque(A, B, -K, K[0, 0] + K[0, 2], t)
 
 
 def task2(K) -> None:
@@ -175,7 +174,7 @@ def task2(K) -> None:
     with Check("Task 2 (LQR design under a torque limit)") as check:
         plant = models.elastic_joint(**TASK.new_arm)
         A, B = plant.A, plant.B
-        K = _state_feedback(A, B, K)
+        K = _four_gains(K, "K", "θ_l, θ_l', θ_m, θ_m'")
         check.require(np.any(K != 0.0), "K = 0 leaves the arm in open loop: it has a pole at 0 and never settles.")
         poles = np.linalg.eigvals(A - B @ K)
         if not analysis.is_stable(poles):
@@ -211,21 +210,18 @@ def _lqr(A, B):
 
 
 def observer_deviation(observer_poles) -> float:
-    """Largest |θ_l| difference (rad) between the loop on the observer's estimate and the loop on the true state."""
+    """Largest |θ_l| difference (rad) between the loop on the observer's estimate and the loop on the true state.
+
+    The arm starts at rest at 0, the observer ``TASK.error`` rad below it in both angles.
+    """
     plant = models.elastic_joint(**TASK.base)
-    A, B, C = plant.A, plant.B, plant.C
-    K = _lqr(A, B)
-    L = design.observer_gain(A, C, observer_poles)
+    K = _lqr(plant.A, plant.B)
+    loop = loops.observer_loop(plant, K, design.observer_gain(plant.A, plant.C, observer_poles),
+                               V=K[0, 0] + K[0, 2])
     t = sim.time_grid(0.4, 4001)
-    error0 = np.array([TASK.error, 0.0, TASK.error, 0.0])
-    A_error = A - L @ C
-    # x' = (A - B K) x + B K e + B V r with e' = (A - L C) e: one linear system of eight states
-    big = np.block([[A - B @ K, B @ K], [np.zeros((4, 4)), A_error]])
-    V = K[0, 0] + K[0, 2]
-    inputs = np.vstack([B * V, np.zeros((4, 1))])
-    with_error = sim.simulate(big, inputs, np.eye(8)[:1], [[0.0]], t, np.ones(t.size),
-                              x0=np.concatenate([np.zeros(4), error0]))[0]
-    without = sim.simulate(big, inputs, np.eye(8)[:1], [[0.0]], t, np.ones(t.size))[0]
+    start = np.concatenate([np.zeros(4), -TASK.error * np.array([1.0, 0.0, 1.0, 0.0])])   # (x, x_hat)
+    with_error = loop.simulate(t, x0=start, r=1.0).y
+    without = loop.simulate(t, r=1.0).y
     return float(np.max(np.abs(with_error - without)))
 
 
@@ -284,17 +280,15 @@ def _observer_advice(poles: np.ndarray, deviation: float) -> str:
             advice, best = text, value
     return advice or "bring the poles together near the best single location of a scan (try a few values)."
 
+
 def _two_time_scale():
     return design.elastic_joint_two_time_scale(**TASK.base, k1=TASK.k1)
 
 
 def composite_step(G, t) -> tuple[np.ndarray, np.ndarray]:
     """Link angle and torque of the step r = 1 under ``u = G (x, z) - G11 r`` (base arm, report's form)."""
-    A, B = _two_time_scale().full
     G = np.asarray(G, dtype=float).reshape(1, 4)
-    V = -G[0, 0]
-    out = sim.simulate_constant(A + B @ G, B * V, np.vstack([np.eye(4)[:1], G]), [[0.0], [V]], t)
-    return out[0], out[1]
+    return _link_and_torque(*_two_time_scale().full, G, -G[0, 0], t)
 
 
 def _stable_as(G) -> str | None:

@@ -161,10 +161,7 @@ class LiveFigure:
     def _text_block(text, renderer, pixels):
         """The window extent of ``text``, its pixel region and a copy of the pixels there."""
         box = text.get_window_extent(renderer)
-        height, width = pixels.shape[:2]
-        x0, x1 = max(int(np.floor(box.x0)) - 1, 0), min(int(np.ceil(box.x1)) + 1, width)
-        y0, y1 = max(int(np.floor(box.y0)) - 1, 0), min(int(np.ceil(box.y1)) + 1, height)
-        region = (slice(height - y1, height - y0), slice(x0, x1))
+        region = _region(box, pixels)
         return box, region, pixels[region].copy()
 
     def _restore_texts(self, texts, renderer, pixels, face) -> None:
@@ -193,10 +190,7 @@ class LiveFigure:
         box, frame = legend.get_window_extent(renderer), ax.get_window_extent(renderer)
         if box.overlaps(frame):
             return None
-        height, width = pixels.shape[:2]
-        x0, x1 = max(int(np.floor(box.x0)) - 1, 0), min(int(np.ceil(box.x1)) + 1, width)
-        y0, y1 = max(int(np.floor(box.y0)) - 1, 0), min(int(np.ceil(box.y1)) + 1, height)
-        region = (slice(height - y1, height - y0), slice(x0, x1))
+        region = _region(box, pixels)
         return (lambda hidden: legend.set_visible(not hidden)), region, pixels[region].copy()
 
     @staticmethod
@@ -381,3 +375,11 @@ def _axes_cells(figure: Figure, renderer) -> dict | None:
             return None                              # the drawings of two axes meet
         cells[ax] = (int(np.floor(left)), int(np.floor(bottom)), int(np.ceil(right)), int(np.ceil(top)))
     return cells
+
+
+def _region(box, pixels) -> tuple[slice, slice]:
+    """The rows and columns of ``pixels`` (origin top left) that cover ``box`` (display units), one pixel wider."""
+    height, width = pixels.shape[:2]
+    x0, x1 = max(int(np.floor(box.x0)) - 1, 0), min(int(np.ceil(box.x1)) + 1, width)
+    y0, y1 = max(int(np.floor(box.y0)) - 1, 0), min(int(np.ceil(box.y1)) + 1, height)
+    return slice(height - y1, height - y0), slice(x0, x1)

@@ -48,7 +48,7 @@ import scipy.signal
 import sympy as sp
 
 import course_lib
-from course_lib import analysis, design, models, plots, sim, widgets
+from course_lib import analysis, design, loops, models, plots, sim, widgets
 from course_lib.checks import case_study
 
 course_lib.require("0.1")
@@ -360,25 +360,21 @@ for name, (q, R) in WEIGHTS.items():
 K_base = lqr_results["base"][0]
 L_obs = design.observer_gain(A, C, [-200.0] * 4)
 print("observer gain L =", (np.round(L_obs[:, 0], 1) + 0.0).tolist())
-big = np.block([[A - B @ K_base, B @ K_base], [np.zeros((4, 4)), A - L_obs @ C]])
-V_base = K_base[0, 0] + K_base[0, 2]
-drive = np.vstack([B * V_base, np.zeros((4, 1))])
-error0 = np.array([-0.05, 0.0, -0.05, 0.0])                    # e = x - x_hat at t = 0
-y_obs = sim.simulate(big, drive, np.eye(8)[:1], [[0.0]], t_ss, np.ones(t_ss.size),
-                     x0=np.concatenate([np.zeros(4), error0]))[0]
-tr_o, ts_o, _ = metrics(t_ss, y_obs)
-tr_t, ts_t, _ = metrics(t_ss, state_step(BASE, K_base)[0])
-print(f"estimated states: Tr {tr_o:.3g} s, Ts {ts_o:.3g} s (report 0.048, 0.088); "
-      f"true states: Tr {tr_t:.3g} s, Ts {ts_t:.3g} s (report 0.052, 0.088)")
 
 
 def estimated_step(observer_poles, error):
     """Link angle of the LQR loop on the observer's estimate; the observer starts `error` rad above the arm."""
-    L = design.observer_gain(A, C, observer_poles)
-    loop = np.block([[A - B @ K_base, B @ K_base], [np.zeros((4, 4)), A - L @ C]])
-    start = np.concatenate([np.zeros(4), -error * np.array([1.0, 0.0, 1.0, 0.0])])
-    return sim.simulate(loop, drive, np.eye(8)[:1], [[0.0]], t_ss, np.ones(t_ss.size), x0=start)[0]
+    loop = loops.observer_loop(joint, K_base, design.observer_gain(A, C, observer_poles),
+                               V=K_base[0, 0] + K_base[0, 2])
+    x0 = np.concatenate([np.zeros(4), error * np.array([1.0, 0.0, 1.0, 0.0])])   # (x, x_hat)
+    return loop.simulate(t_ss, x0=x0, r=1.0).y
 
+
+y_obs = estimated_step([-200.0] * 4, 0.05)
+tr_o, ts_o, _ = metrics(t_ss, y_obs)
+tr_t, ts_t, _ = metrics(t_ss, state_step(BASE, K_base)[0])
+print(f"estimated states: Tr {tr_o:.3g} s, Ts {ts_o:.3g} s (report 0.048, 0.088); "
+      f"true states: Tr {tr_t:.3g} s, Ts {ts_t:.3g} s (report 0.052, 0.088)")
 
 y_true = state_step(BASE, K_base)[0]
 tr_minus, ts_minus, _ = metrics(t_ss, estimated_step([-200.0] * 4, -0.05))
